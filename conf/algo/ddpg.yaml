@@ -1,0 +1,12 @@
+# DDPG, thesis section 3.1.3 baseline (lr 1e-3, Gaussian action noise sigma 0.1).
+name: ddpg
+action_space: continuous
+gamma: 0.99
+tau: 0.005
+batch_size: 256
+buffer_size: 1000000
+hidden_sizes: [256, 256]
+actor_lr: 1.0e-3
+critic_lr: 1.0e-3
+exploration_sigma: 0.1
+loss_function: l2

@@ -1,0 +1,15 @@
+# Soft Actor-Critic, thesis Tables 3, 4 and 6 (lr 3e-4, buffer 1e6, batch 256, gamma 0.99, tau 0.005, ReLU, auto entropy).
+name: sac
+action_space: continuous
+gamma: 0.99
+tau: 0.005
+batch_size: 256
+buffer_size: 1000000
+hidden_sizes: [256, 256]
+actor_lr: 3.0e-4
+critic_lr: 3.0e-4
+alpha_lr: 3.0e-4
+alpha_init: 1.0
+target_entropy: auto
+loss_function: l2
+num_qvalue_nets: 2

@@ -1,0 +1,18 @@
+# TD3, thesis Tables 3-4 (lr 3e-4, buffer 1e6, batch 128, gamma 0.99, tau 0.005, ReLU, policy delay 2).
+name: td3
+action_space: continuous
+gamma: 0.99
+tau: 0.005
+batch_size: 128
+buffer_size: 1000000
+hidden_sizes: [256, 256]
+actor_lr: 3.0e-4
+critic_lr: 3.0e-4
+policy_delay: 2
+# target policy smoothing
+policy_noise: 0.2
+noise_clip: 0.5
+# Gaussian exploration noise on the collected actions
+exploration_sigma: 0.1
+loss_function: l2
+num_qvalue_nets: 2

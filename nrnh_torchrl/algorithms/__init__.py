@@ -1,0 +1,11 @@
+"""Algorithm registry: ``ALGORITHMS.get(name)(algo_cfg, env) -> AlgorithmParts``.
+
+Adding an algorithm = one module here that registers a builder, plus ``conf/algo/<name>.yaml``.
+"""
+
+from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup
+from nrnh_torchrl.algorithms.registry import ALGORITHMS, build_algorithm
+
+from nrnh_torchrl.algorithms import ddpg, sac, td3  # noqa: E402,F401  (registration side effects)  isort:skip
+
+__all__ = ["ALGORITHMS", "AlgorithmParts", "OptimGroup", "build_algorithm"]

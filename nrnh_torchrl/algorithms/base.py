@@ -1,0 +1,40 @@
+"""What an algorithm builder hands to the training loop."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import torch
+from tensordict.nn import TensorDictModuleBase
+from torchrl.objectives import LossModule, SoftUpdate
+
+
+@dataclass
+class OptimGroup:
+    """An optimiser, the loss entries it minimises, and how often it steps (TD3's policy delay)."""
+
+    optimizer: torch.optim.Optimizer
+    loss_keys: tuple[str, ...]
+    every: int = 1
+
+
+@dataclass
+class AlgorithmParts:
+    """Everything the loop needs; the loop itself is algorithm-agnostic."""
+
+    loss: LossModule
+    explore_policy: TensorDictModuleBase
+    eval_policy: TensorDictModuleBase
+    groups: dict[str, OptimGroup]
+    target_updater: SoftUpdate | None
+    target_every: int = 1
+    action_space: str = "continuous"
+    # called once per collected batch (e.g. to anneal exploration noise)
+    on_batch: Callable[[int], None] | None = None
+    extra_state: dict = field(default_factory=dict)
+
+
+def adam(params: object, lr: float) -> torch.optim.Adam:
+    """Adam; foreach kernels are the fastest choice on CPU here."""
+    return torch.optim.Adam(params, lr=float(lr), foreach=True)

@@ -1,0 +1,36 @@
+"""DDPG with torchrl's stock ``DDPGLoss`` and Gaussian exploration noise."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from torchrl.envs import EnvBase
+from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
+
+from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
+from nrnh_torchrl.algorithms.exploration import gaussian_exploration
+from nrnh_torchrl.algorithms.registry import ALGORITHMS
+from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize, q_critic
+
+
+@ALGORITHMS.register("ddpg")
+def build_ddpg(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
+    actor = deterministic_actor(env.action_spec, cfg["hidden_sizes"])
+    critic = q_critic(cfg["hidden_sizes"])
+    materialize(env.fake_tensordict(), actor, critic)
+    loss = DDPGLoss(actor, critic, loss_function=cfg.get("loss_function", "l2"), delay_actor=True, delay_value=True)
+    loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))
+    groups = {
+        "critic": OptimGroup(adam(loss.value_network_params.values(True, True), cfg["critic_lr"]), ("loss_value",)),
+        "actor": OptimGroup(adam(loss.actor_network_params.values(True, True), cfg["actor_lr"]), ("loss_actor",)),
+    }
+    return AlgorithmParts(
+        loss=loss,
+        explore_policy=gaussian_exploration(actor, env.action_spec, cfg["exploration_sigma"]),
+        eval_policy=actor,
+        groups=groups,
+        target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
+    )
+
+
+build_ddpg.action_spaces = ("continuous",)

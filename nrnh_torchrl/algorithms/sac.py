@@ -1,0 +1,46 @@
+"""SAC with torchrl's stock ``SACLoss`` (auto entropy, twin Q, TD(0) targets)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from torchrl.envs import EnvBase
+from torchrl.objectives import SACLoss, SoftUpdate, ValueEstimators
+
+from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
+from nrnh_torchrl.algorithms.registry import ALGORITHMS
+from nrnh_torchrl.models.actor_critic import materialize, q_critic, tanh_gaussian_actor
+
+
+@ALGORITHMS.register("sac")
+def build_sac(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
+    actor = tanh_gaussian_actor(env.action_spec, cfg["hidden_sizes"])
+    critic = q_critic(cfg["hidden_sizes"])
+    materialize(env.fake_tensordict(), actor, critic)
+    target_entropy = cfg.get("target_entropy", "auto")
+    loss = SACLoss(
+        actor,
+        critic,
+        num_qvalue_nets=int(cfg.get("num_qvalue_nets", 2)),
+        loss_function=cfg.get("loss_function", "l2"),
+        alpha_init=float(cfg.get("alpha_init", 1.0)),
+        target_entropy=target_entropy if target_entropy == "auto" else float(target_entropy),
+        action_spec=env.action_spec,
+        deactivate_vmap=True,  # ~10% faster on these CPUs (facts note)
+    )
+    loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))
+    groups = {
+        "actor": OptimGroup(adam(loss.actor_network_params.values(True, True), cfg["actor_lr"]), ("loss_actor",)),
+        "critic": OptimGroup(adam(loss.qvalue_network_params.values(True, True), cfg["critic_lr"]), ("loss_qvalue",)),
+        "alpha": OptimGroup(adam([loss.log_alpha], cfg["alpha_lr"]), ("loss_alpha",)),
+    }
+    return AlgorithmParts(
+        loss=loss,
+        explore_policy=actor,
+        eval_policy=actor,
+        groups=groups,
+        target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
+    )
+
+
+build_sac.action_spaces = ("continuous",)

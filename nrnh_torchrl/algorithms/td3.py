@@ -1,0 +1,47 @@
+"""TD3 with torchrl's stock ``TD3Loss``: clipped double Q, target smoothing, delayed actor and targets."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from torchrl.envs import EnvBase
+from torchrl.objectives import SoftUpdate, TD3Loss, ValueEstimators
+
+from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
+from nrnh_torchrl.algorithms.exploration import gaussian_exploration
+from nrnh_torchrl.algorithms.registry import ALGORITHMS
+from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize, q_critic
+
+
+@ALGORITHMS.register("td3")
+def build_td3(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
+    actor = deterministic_actor(env.action_spec, cfg["hidden_sizes"])
+    critic = q_critic(cfg["hidden_sizes"])
+    materialize(env.fake_tensordict(), actor, critic)
+    loss = TD3Loss(
+        actor,
+        critic,
+        action_spec=env.action_spec,
+        num_qvalue_nets=int(cfg.get("num_qvalue_nets", 2)),
+        policy_noise=float(cfg["policy_noise"]),
+        noise_clip=float(cfg["noise_clip"]),
+        loss_function=cfg.get("loss_function", "l2"),
+        deactivate_vmap=True,
+    )
+    loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))
+    delay = int(cfg["policy_delay"])
+    groups = {
+        "critic": OptimGroup(adam(loss.qvalue_network_params.values(True, True), cfg["critic_lr"]), ("loss_qvalue",)),
+        "actor": OptimGroup(adam(loss.actor_network_params.values(True, True), cfg["actor_lr"]), ("loss_actor",), delay),
+    }
+    return AlgorithmParts(
+        loss=loss,
+        explore_policy=gaussian_exploration(actor, env.action_spec, cfg["exploration_sigma"]),
+        eval_policy=actor,
+        groups=groups,
+        target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
+        target_every=delay,
+    )
+
+
+build_td3.action_spaces = ("continuous",)

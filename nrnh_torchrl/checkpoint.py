@@ -1,0 +1,101 @@
+"""Atomic checkpoints: written to a temporary file, fsynced, then renamed over the final name.
+
+A killed run therefore leaves either the previous or the new checkpoint, never half of one; a
+checkpoint that fails to load is reported by file name and resume falls back to the previous good one.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from nrnh_torchrl.errors import CheckpointError
+
+log = logging.getLogger(__name__)
+CKPT_DIR = "checkpoints"
+_PATTERN = re.compile(r"^ckpt_(\d{10})\.pt$")
+FORMAT_VERSION = 1
+
+
+def atomic_save(obj: Any, path: Path) -> None:
+    """torch.save to ``path`` so that readers never observe a partial file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as fh:
+        torch.save(obj, fh)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def load_checkpoint(path: Path) -> dict:
+    """Load one checkpoint or raise CheckpointError naming the file and what is wrong with it."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as exc:  # truncated zip, bad pickle, ...
+        raise CheckpointError(f"checkpoint {path} is truncated or corrupt ({type(exc).__name__}: {exc})") from exc
+    if not isinstance(state, dict) or state.get("format") != FORMAT_VERSION:
+        raise CheckpointError(f"checkpoint {path} is not an nrnh-torchrl checkpoint (format {FORMAT_VERSION})")
+    return state
+
+
+class CheckpointManager:
+    """Numbered checkpoints ``ckpt_<frames>.pt`` in ``<run dir>/checkpoints``, keeping the newest few."""
+
+    def __init__(self, run_dir: Path, keep: int = 3) -> None:
+        self.dir = Path(run_dir) / CKPT_DIR
+        self.keep = max(1, int(keep))
+
+    def path_for(self, frames: int) -> Path:
+        return self.dir / f"ckpt_{frames:010d}.pt"
+
+    def list(self) -> list[Path]:
+        if not self.dir.is_dir():
+            return []
+        return sorted(p for p in self.dir.iterdir() if _PATTERN.match(p.name))
+
+    def save(self, state: dict, frames: int) -> Path:
+        state = {"format": FORMAT_VERSION, **state}
+        path = self.path_for(frames)
+        atomic_save(state, path)
+        for old in self.list()[: -self.keep]:
+            old.unlink(missing_ok=True)
+        return path
+
+    def latest_good(self) -> tuple[Path, dict] | None:
+        """Newest checkpoint that loads; broken ones are reported and skipped."""
+        for path in reversed(self.list()):
+            try:
+                return path, load_checkpoint(path)
+            except CheckpointError as exc:
+                log.warning("%s; falling back to the previous checkpoint", exc)
+        return None
+
+
+def resolve_resume(target: str | os.PathLike) -> tuple[Path, Path, dict]:
+    """Map ``resume=`` (a run folder or a checkpoint file) to (run dir, checkpoint path, state)."""
+    target = Path(target).expanduser()
+    if target.is_dir():
+        found = CheckpointManager(target).latest_good()
+        if found is None:
+            raise CheckpointError(f"resume={target}: no loadable checkpoint in {target / CKPT_DIR}")
+        path, state = found
+        return target, path, state
+    if not target.exists():
+        raise CheckpointError(f"resume={target}: no such run folder or checkpoint file")
+    state = load_checkpoint(target)
+    run_dir = target.parent.parent if target.parent.name == CKPT_DIR else target.parent
+    return run_dir, target, state

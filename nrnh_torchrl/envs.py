@@ -1,0 +1,99 @@
+"""Turn an env config into a TorchRL env: ``GymWrapper`` + the standard transform stack.
+
+The gymnasium env is built by id from ``env.params`` (plus the reward terms for our own envs), so any
+registered gymnasium env works. The transforms count steps, track episode starts for exploration
+modules, sum rewards, and normalise observations with running statistics saved in checkpoints.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import gymnasium as gym
+from omegaconf import DictConfig, OmegaConf
+from torchrl.envs import (
+    Compose,
+    DoubleToFloat,
+    GymWrapper,
+    InitTracker,
+    RewardSum,
+    StepCounter,
+    TransformedEnv,
+)
+from torchrl.envs.transforms import VecNormV2
+
+import envs as _registered_envs  # noqa: F401  (registers our gymnasium ids)
+from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.info_reader import NumpyInfoReader, info_spec_from_sample
+
+OBS_KEY = "observation"
+
+
+def _plain(cfg: Any) -> Any:
+    if isinstance(cfg, DictConfig):
+        return OmegaConf.to_container(cfg, resolve=True)
+    return cfg
+
+
+def gym_kwargs(env_cfg: Mapping, reward_cfg: Mapping | None) -> dict[str, Any]:
+    """Keyword arguments for ``gymnasium.make``: the env params, plus ``reward`` terms for our envs."""
+    kwargs = dict(_plain(env_cfg.get("params")) or {})
+    if env_cfg.get("accepts_reward", True) and reward_cfg is not None and reward_cfg.get("terms") is not None:
+        kwargs["reward"] = _plain(reward_cfg["terms"])
+    return kwargs
+
+
+def make_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None) -> gym.Env:
+    """Build the bare gymnasium env, turning its ValueErrors into ConfigErrors that name the config."""
+    env_id = env_cfg["id"]
+    try:
+        return gym.make(env_id, disable_env_checker=True, **gym_kwargs(env_cfg, reward_cfg))
+    except gym.error.Error as exc:
+        raise ConfigError(f"env.id={env_id!r}: {exc}") from exc
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(f"env={env_cfg.get('name', env_id)!r} (env.params / reward.terms): {exc}") from exc
+
+
+def make_env(
+    env_cfg: Mapping,
+    reward_cfg: Mapping | None,
+    seed: int,
+    obs_norm: Mapping | None = None,
+) -> TransformedEnv:
+    """TorchRL env with StepCounter, InitTracker, DoubleToFloat, RewardSum and (optionally) VecNormV2."""
+    gym_env = make_gym_env(env_cfg, reward_cfg)
+    _, sample_info = gym_env.reset(seed=seed)
+    base = GymWrapper(gym_env)
+    spec = info_spec_from_sample(sample_info)
+    if len(spec.keys()):
+        base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
+    transforms = [StepCounter(), InitTracker(), DoubleToFloat(), RewardSum()]
+    if obs_norm is not None and obs_norm.get("enabled", True):
+        transforms.append(VecNormV2(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
+    env = TransformedEnv(base, Compose(*transforms))
+    env.set_seed(seed)
+    return env
+
+
+def obs_normalizer(env: TransformedEnv) -> VecNormV2 | None:
+    """The env's VecNormV2 transform, if it has one."""
+    for t in env.transform:
+        if isinstance(t, VecNormV2):
+            return t
+    return None
+
+
+def gym_unwrapped(env: TransformedEnv) -> gym.Env:
+    """The gymnasium env inside a TorchRL env made by :func:`make_env`."""
+    return env.base_env._env.unwrapped
+
+
+def reward_term_names(env: TransformedEnv) -> list[str]:
+    """Names of the reward terms the env reports in ``info['episode_reward_terms']`` (empty if none)."""
+    return list(getattr(gym_unwrapped(env), "reward_term_names", []) or [])
+
+
+def action_kind(env: TransformedEnv) -> str:
+    """'continuous' or 'discrete', from the action spec's domain."""
+    return "discrete" if env.action_spec.domain == "discrete" else "continuous"

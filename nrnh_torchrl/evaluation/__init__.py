@@ -1,0 +1,1 @@
+"""Evaluation: deterministic rollouts, outcome metrics with Wilson intervals."""

@@ -1,0 +1,58 @@
+"""Episode outcomes and their aggregates. Binary rates carry 95 % Wilson score intervals (thesis §3.5.4)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass
+
+Z95 = 1.959963984540054
+
+
+def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson score interval for a binomial proportion; (0, 1) when n == 0 (nothing is known)."""
+    if n < 0 or successes < 0 or successes > n:
+        raise ValueError(f"need 0 <= successes <= n, got successes={successes}, n={n}")
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One finished episode. ``outcome`` is success, collision or timeout (neither of the first two)."""
+
+    ret: float
+    length: int
+    outcome: str
+    terms: dict[str, float] | None = None
+
+
+def outcome_of(success: bool, collision: bool) -> str:
+    return "success" if success else ("collision" if collision else "timeout")
+
+
+def summarize(episodes: Sequence[Episode]) -> dict:
+    """n, rates with Wilson intervals, mean/std return and mean length; per-term means when present."""
+    n = len(episodes)
+    out: dict = {"n": n}
+    for name in ("success", "collision", "timeout"):
+        k = sum(e.outcome == name for e in episodes)
+        out[f"{name}_rate"] = k / n if n else 0.0
+        out[f"{name}_ci"] = list(wilson_interval(k, n))
+    rets = [e.ret for e in episodes]
+    mean = sum(rets) / n if n else 0.0
+    out["mean_return"] = mean
+    out["std_return"] = math.sqrt(sum((r - mean) ** 2 for r in rets) / n) if n else 0.0
+    out["mean_length"] = sum(e.length for e in episodes) / n if n else 0.0
+    if n and episodes[0].terms:
+        out["mean_reward_terms"] = {k: sum(e.terms[k] for e in episodes) / n for k in episodes[0].terms}
+    return out
+
+
+def episode_dicts(episodes: Sequence[Episode]) -> list[dict]:
+    return [asdict(e) for e in episodes]

@@ -1,0 +1,1 @@
+"""Neural network builders (plain torch + torchrl modules)."""

@@ -1,0 +1,255 @@
+"""The off-policy DRL phase: collect -> replay -> update -> evaluate -> checkpoint.
+
+One loop serves every algorithm in the registry. Evaluation is deterministic on its own seeds; the
+observation statistics used by the eval env are a frozen copy of the training env's at that moment.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import torch
+from tensordict import TensorDictBase
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data.replay_buffers import RandomSampler
+from torchrl.envs import EnvBase
+from torchrl.envs.utils import ExplorationType
+from tqdm import tqdm
+
+from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.checkpoint import CheckpointManager
+from nrnh_torchrl.envs import obs_normalizer
+from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
+from nrnh_torchrl.evaluation.rollout import run_episodes
+from nrnh_torchrl.learner import Learner
+from nrnh_torchrl.rng import rng_state, set_rng_state
+from nrnh_torchrl.run_logger import MetricLogger
+
+log = logging.getLogger(__name__)
+
+REPLAY_KEYS = (
+    "observation",
+    "action",
+    ("next", "observation"),
+    ("next", "reward"),
+    ("next", "done"),
+    ("next", "terminated"),
+)
+
+
+@dataclass
+class Progress:
+    """Counters and histories that a checkpoint carries."""
+
+    frames: int = 0
+    episodes: int = 0
+    eval_history: list[dict] = field(default_factory=list)
+    recent_outcomes: list[str] = field(default_factory=list)
+
+
+def finished_episodes(batch: TensorDictBase, term_names: list[str]) -> list[Episode]:
+    """Episodes that ended inside a collected batch (single env: batch shape [T])."""
+    nxt = batch["next"]
+    done = nxt["done"].reshape(-1)
+    out = []
+    for i in torch.nonzero(done).reshape(-1).tolist():
+        step = nxt[i]
+        terms = None
+        if term_names and "episode_reward_terms" in step.keys():
+            terms = dict(zip(term_names, step["episode_reward_terms"].tolist(), strict=True))
+        out.append(
+            Episode(
+                ret=float(step["episode_reward"]),
+                length=int(step["step_count"]),
+                outcome=outcome_of(bool(step.get("success", False)), bool(step.get("collision", False))),
+                terms=terms,
+            )
+        )
+    return out
+
+
+class OffPolicyPhase:
+    """Trains one algorithm on one env to ``train.total_frames`` frames, resumable from a checkpoint."""
+
+    def __init__(
+        self,
+        cfg: Mapping,
+        run_dir: Path,
+        train_env: EnvBase,
+        eval_env: EnvBase,
+        parts: AlgorithmParts,
+        logger: MetricLogger,
+        term_names: list[str],
+    ) -> None:
+        self.cfg = cfg
+        self.run_dir = Path(run_dir)
+        self.train_env = train_env
+        self.eval_env = eval_env
+        self.parts = parts
+        self.learner = Learner(parts)
+        self.logger = logger
+        self.term_names = term_names
+        self.ckpts = CheckpointManager(self.run_dir, keep=cfg["train"]["keep_checkpoints"])
+        algo = cfg["algo"]
+        self.replay = TensorDictReplayBuffer(
+            storage=LazyTensorStorage(int(algo["buffer_size"])),
+            sampler=RandomSampler(),
+            batch_size=int(algo["batch_size"]),
+        )
+        self.progress = Progress()
+        self._update_credit = 0.0
+        self.checkpoints_written: list[str] = []
+
+    # ---------------------------------------------------------------- state
+    def state_dict(self) -> dict:
+        norm = obs_normalizer(self.train_env)
+        state = {
+            "learner": self.learner.state_dict(),
+            "obs_norm": norm.state_dict() if norm is not None else None,
+            "progress": vars(self.progress).copy(),
+            "update_credit": self._update_credit,
+            "rng": rng_state(),
+            "config": dict(self.cfg),
+            "checkpoints_written": list(self.checkpoints_written),
+        }
+        if self.cfg["train"]["save_replay_buffer"]:
+            state["replay"] = self.replay.state_dict()
+        return state
+
+    def load_state_dict(self, state: dict) -> None:
+        self.learner.load_state_dict(state["learner"])
+        norm = obs_normalizer(self.train_env)
+        if norm is not None and state.get("obs_norm") is not None:
+            norm.load_state_dict(state["obs_norm"])
+        self.progress = Progress(**state["progress"])
+        self._update_credit = float(state.get("update_credit", 0.0))
+        self.checkpoints_written = list(state.get("checkpoints_written", []))
+        if state.get("replay") is not None:
+            self.replay.load_state_dict(state["replay"])
+        set_rng_state(state["rng"])
+
+    def save_checkpoint(self) -> Path:
+        name = self.ckpts.path_for(self.progress.frames).name
+        if name not in self.checkpoints_written:
+            self.checkpoints_written.append(name)
+        path = self.ckpts.save(self.state_dict(), self.progress.frames)
+        log.info("checkpoint %s", path)
+        return path
+
+    # ---------------------------------------------------------------- evaluation
+    def evaluate(self, episodes: int) -> dict:
+        """Deterministic evaluation with the training env's current observation statistics, frozen."""
+        src, dst = obs_normalizer(self.train_env), obs_normalizer(self.eval_env)
+        if src is not None and dst is not None:
+            dst.load_state_dict(src.state_dict())
+            dst.freeze()
+        ev = self.cfg["eval"]
+        eps = run_episodes(
+            self.eval_env,
+            self.parts.eval_policy,
+            episodes,
+            seed=int(self.cfg["seed"]) + int(ev["seed_offset"]),
+            term_names=self.term_names,
+        )
+        return summarize(eps)
+
+    def _log_eval(self, result: dict) -> None:
+        self.progress.eval_history.append({"frames": self.progress.frames, **result})
+        self.logger.log(
+            {
+                "eval/success_rate": result["success_rate"],
+                "eval/collision_rate": result["collision_rate"],
+                "eval/timeout_rate": result["timeout_rate"],
+                "eval/mean_return": result["mean_return"],
+                "eval/mean_length": result["mean_length"],
+            },
+            step=self.progress.frames,
+        )
+
+    # ---------------------------------------------------------------- loop
+    def _updates_for(self, frames: int) -> int:
+        self._update_credit += float(self.cfg["train"]["utd_ratio"]) * frames
+        n = int(math.floor(self._update_credit))
+        self._update_credit -= n
+        return n
+
+    def _record_episodes(self, episodes: list[Episode]) -> None:
+        for ep in episodes:
+            self.progress.episodes += 1
+            self.progress.recent_outcomes = (self.progress.recent_outcomes + [ep.outcome])[-100:]
+            metrics = {"train/episode_return": ep.ret, "train/episode_length": ep.length,
+                       "train/success": float(ep.outcome == "success"),
+                       "train/collision": float(ep.outcome == "collision")}
+            for name, value in (ep.terms or {}).items():
+                metrics[f"train/reward_terms/{name}"] = value
+            self.logger.log(metrics, step=self.progress.frames)
+
+    def run(self) -> dict:
+        tr, ev = self.cfg["train"], self.cfg["eval"]
+        total = int(tr["total_frames"])
+        fpb = int(tr["frames_per_batch"])
+        remaining = total - self.progress.frames
+        start = time.perf_counter()
+        if remaining > 0:
+            self._collect(remaining, fpb, total, tr, ev)
+        final = self.evaluate(int(ev["final_episodes"]))
+        self._log_eval(final)
+        self.save_checkpoint()
+        return {"final_eval": final, "wall_time_s": time.perf_counter() - start}
+
+    def _collect(self, remaining: int, fpb: int, total: int, tr: Mapping, ev: Mapping) -> None:
+        p = self.progress
+        collector = Collector(
+            self.train_env,
+            self.parts.explore_policy,
+            frames_per_batch=fpb,
+            total_frames=int(math.ceil(remaining / fpb) * fpb),
+            init_random_frames=max(0, int(tr["init_random_frames"]) - p.frames),
+            exploration_type=ExplorationType.RANDOM,
+        )
+        every_eval, every_ckpt = int(ev["every_frames"]), int(tr["checkpoint_every_frames"])
+        every_log = int(self.cfg["logger"].get("log_every_frames", 1000))
+        next_eval = (p.frames // every_eval + 1) * every_eval
+        next_ckpt = (p.frames // every_ckpt + 1) * every_ckpt
+        next_log = (p.frames // every_log + 1) * every_log
+        bar = tqdm(total=total, initial=p.frames, unit="fr", disable=not tr["progress_bar"], dynamic_ncols=True)
+        t0, f0, last_sr = time.perf_counter(), p.frames, float("nan")
+        last_losses: dict[str, float] = {}
+        try:
+            for batch in collector:
+                n = batch.numel()
+                p.frames += n
+                self._record_episodes(finished_episodes(batch, self.term_names))
+                self.replay.extend(batch.reshape(-1).select(*REPLAY_KEYS))
+                if p.frames >= int(tr["init_random_frames"]):
+                    for _ in range(self._updates_for(n)):
+                        last_losses = self.learner.update(self.replay.sample())
+                if self.parts.on_batch is not None:
+                    self.parts.on_batch(p.frames)
+                if p.frames >= next_log:
+                    next_log += every_log
+                    fps = (p.frames - f0) / max(1e-9, time.perf_counter() - t0)
+                    self.logger.log({f"train/{k}": v for k, v in last_losses.items()} | {"train/fps": fps},
+                                    step=p.frames)
+                if p.frames >= next_eval and p.frames < total:
+                    next_eval += every_eval
+                    result = self.evaluate(int(ev["episodes"]))
+                    self._log_eval(result)
+                    last_sr = result["success_rate"]
+                if p.frames >= next_ckpt and p.frames < total:
+                    next_ckpt += every_ckpt
+                    self.save_checkpoint()
+                bar.update(n)
+                bar.set_postfix(fps=f"{(p.frames - f0) / max(1e-9, time.perf_counter() - t0):.0f}",
+                                eval_sr=f"{last_sr:.2f}", episodes=p.episodes, refresh=False)
+                if p.frames >= total:
+                    break
+        finally:
+            bar.close()
+            collector.shutdown()
