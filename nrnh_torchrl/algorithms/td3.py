@@ -32,7 +32,9 @@ def build_td3(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
     delay = int(cfg["policy_delay"])
     groups = {
         "critic": OptimGroup(adam(loss.qvalue_network_params.values(True, True), cfg["critic_lr"]), ("loss_qvalue",)),
-        "actor": OptimGroup(adam(loss.actor_network_params.values(True, True), cfg["actor_lr"]), ("loss_actor",), delay),
+        "actor": OptimGroup(
+            adam(loss.actor_network_params.values(True, True), cfg["actor_lr"]), ("loss_actor",), every=delay
+        ),
     }
     return AlgorithmParts(
         loss=loss,
