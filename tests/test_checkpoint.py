@@ -1,0 +1,39 @@
+import pytest
+import torch
+
+from nrnh_torchrl.checkpoint import CheckpointManager, load_checkpoint, resolve_resume
+from nrnh_torchrl.errors import CheckpointError
+
+
+def test_atomic_save_keeps_newest_and_leaves_no_tmp(tmp_path):
+    mgr = CheckpointManager(tmp_path, keep=2)
+    for frames in (100, 200, 300):
+        mgr.save({"w": torch.full((3,), float(frames))}, frames)
+    names = [p.name for p in mgr.list()]
+    assert names == ["ckpt_0000000200.pt", "ckpt_0000000300.pt"]
+    assert not list((tmp_path / "checkpoints").glob("*.tmp"))
+    path, state = mgr.latest_good()
+    assert path.name == "ckpt_0000000300.pt" and state["w"][0] == 300
+
+
+def test_corrupt_checkpoint_names_file_and_resume_falls_back(tmp_path):
+    mgr = CheckpointManager(tmp_path, keep=3)
+    mgr.save({"w": 1}, 100)
+    good = mgr.save({"w": 2}, 200)
+    bad = mgr.path_for(300)
+    bad.write_bytes(good.read_bytes()[:50])  # a truncated file, as a kill mid-write without tmp+rename would leave
+    with pytest.raises(CheckpointError, match="ckpt_0000000300.pt"):
+        load_checkpoint(bad)
+    run_dir, path, state = resolve_resume(tmp_path)
+    assert run_dir == tmp_path and path == good and state["w"] == 2
+
+
+def test_resume_errors_are_clear(tmp_path):
+    with pytest.raises(CheckpointError, match="no loadable checkpoint"):
+        resolve_resume(tmp_path)
+    with pytest.raises(CheckpointError, match="no such run folder"):
+        resolve_resume(tmp_path / "nope")
+    foreign = tmp_path / "foreign.pt"
+    torch.save({"hello": 1}, foreign)
+    with pytest.raises(CheckpointError, match="not an nrnh-torchrl checkpoint"):
+        load_checkpoint(foreign)
