@@ -12,10 +12,10 @@ from nrnh_torchrl.errors import CheckpointError, ConfigError
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="train")
 def main(cfg: DictConfig) -> None:
-    from nrnh_torchrl.pipeline import run
+    from nrnh_torchrl.jobs import run_job
 
     try:
-        run(cfg)
+        run_job(cfg)
     except (ConfigError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         sys.exit(2)

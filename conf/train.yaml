@@ -6,6 +6,8 @@ defaults:
   - logger: wandb
   - _self_
 
+# train = one run; experiment presets may select another registered job (nrnh_torchrl/jobs.py)
+job: train
 seed: 1
 # Continue an interrupted run: a run folder (its newest good checkpoint is used) or a checkpoint file.
 resume: null

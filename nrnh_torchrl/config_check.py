@@ -61,10 +61,12 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
 def check_config(cfg: Mapping) -> None:
     """Raise ConfigError on the first value of the wrong type or out of range."""
     for key, (ok, allowed) in RULES.items():
+        if key.startswith("algo.") and key.split(".", 1)[1] not in cfg["algo"]:
+            continue  # algorithm-specific (tabular methods have no replay buffer, for instance)
         value = _get(cfg, key)
         if not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid; expected {allowed}")
-    if not 0.0 <= cfg["algo"]["gamma"] <= 1.0:
+    if not 0.0 <= cfg["algo"].get("gamma", 0.0) <= 1.0:
         raise ConfigError(f"algo.gamma={cfg['algo']['gamma']!r} is invalid; expected a number in [0, 1]")
     if cfg["threads"] != "auto" and not (isinstance(cfg["threads"], int) and cfg["threads"] >= 1):
         raise ConfigError(f"threads={cfg['threads']!r} is invalid; expected 'auto' or an integer >= 1")

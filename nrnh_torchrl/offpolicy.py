@@ -117,6 +117,7 @@ class OffPolicyPhase:
             "rng": rng_state(),
             "config": dict(self.cfg),
             "checkpoints_written": list(self.checkpoints_written),
+            "extra_modules": {k: m.state_dict() for k, m in self.parts.extra_modules.items()},
         }
         if self.cfg["train"]["save_replay_buffer"]:
             state["replay"] = self.replay.state_dict()
@@ -130,6 +131,8 @@ class OffPolicyPhase:
         self.progress = Progress(**state["progress"])
         self._update_credit = float(state.get("update_credit", 0.0))
         self.checkpoints_written = list(state.get("checkpoints_written", []))
+        for key, module in self.parts.extra_modules.items():
+            module.load_state_dict(state["extra_modules"][key])
         if state.get("replay") is not None:
             self.replay.load_state_dict(state["replay"])
         set_rng_state(state["rng"])
@@ -190,6 +193,13 @@ class OffPolicyPhase:
                 metrics[f"train/reward_terms/{name}"] = value
             self.logger.log(metrics, step=self.progress.frames)
 
+    def _store(self, batch: TensorDictBase) -> None:
+        flat = batch.reshape(-1)
+        if self.parts.batch_postproc is not None:
+            flat = self.parts.batch_postproc(flat)
+        if flat.numel():
+            self.replay.extend(flat.select(*REPLAY_KEYS, *self.parts.extra_replay_keys))
+
     def run(self) -> dict:
         tr, ev = self.cfg["train"], self.cfg["eval"]
         total = int(tr["total_frames"])
@@ -226,7 +236,7 @@ class OffPolicyPhase:
                 n = batch.numel()
                 p.frames += n
                 self._record_episodes(finished_episodes(batch, self.term_names))
-                self.replay.extend(batch.reshape(-1).select(*REPLAY_KEYS))
+                self._store(batch)
                 if p.frames >= int(tr["init_random_frames"]):
                     for _ in range(self._updates_for(n)):
                         last_losses = self.learner.update(self.replay.sample())

@@ -1,5 +1,6 @@
 # DDPG, thesis section 3.1.3 baseline (lr 1e-3, Gaussian action noise sigma 0.1).
 name: ddpg
+kind: offpolicy
 action_space: continuous
 gamma: 0.99
 tau: 0.005

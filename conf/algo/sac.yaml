@@ -1,5 +1,6 @@
 # Soft Actor-Critic, thesis Tables 3, 4 and 6 (lr 3e-4, buffer 1e6, batch 256, gamma 0.99, tau 0.005, ReLU, auto entropy).
 name: sac
+kind: offpolicy
 action_space: continuous
 gamma: 0.99
 tau: 0.005

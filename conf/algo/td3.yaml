@@ -1,5 +1,6 @@
 # TD3, thesis Tables 3-4 (lr 3e-4, buffer 1e6, batch 128, gamma 0.99, tau 0.005, ReLU, policy delay 2).
 name: td3
+kind: offpolicy
 action_space: continuous
 gamma: 0.99
 tau: 0.005

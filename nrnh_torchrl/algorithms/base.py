@@ -6,6 +6,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import torch
+from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase
 from torchrl.objectives import LossModule, SoftUpdate
 
@@ -30,9 +31,15 @@ class AlgorithmParts:
     target_updater: SoftUpdate | None
     target_every: int = 1
     action_space: str = "continuous"
-    # called once per collected batch (e.g. to anneal exploration noise)
+    # called once per collected batch with the frame count (e.g. to anneal epsilon)
     on_batch: Callable[[int], None] | None = None
-    extra_state: dict = field(default_factory=dict)
+    # turns a collected batch into what is stored (e.g. Deep SARSA attaching the next action taken);
+    # may return fewer rows; stateful across batches if it needs to be
+    batch_postproc: Callable[[TensorDictBase], TensorDictBase] | None = None
+    # extra keys to keep in the replay buffer besides observation/action/next reward, done, terminated
+    extra_replay_keys: tuple = ()
+    # modules whose state a checkpoint must carry besides the loss (e.g. an annealed exploration module)
+    extra_modules: dict = field(default_factory=dict)
 
 
 def adam(params: object, lr: float) -> torch.optim.Adam:

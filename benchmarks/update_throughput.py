@@ -1,0 +1,194 @@
+"""Update throughput of our SAC/TD3/DDPG learners versus plain-PyTorch updates of the same maths.
+
+Same sizes as the facts note: 31-dim observation, 2-dim action, 256x256 ReLU MLPs, batch 256, twin Q
+(SAC/TD3). Both sides sample a batch from a 100k-transition buffer and do one full update (critic,
+actor, temperature, soft target update; TD3 with policy delay 2). Repeats are interleaved so machine
+noise hits both sides alike; the printed ratio is ours / plain (higher is better).
+
+    python benchmarks/update_throughput.py [--threads 1 2] [--updates 300] [--repeats 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import statistics
+import time
+
+import torch
+from omegaconf import OmegaConf
+from torch import nn
+
+from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.envs import make_env
+from nrnh_torchrl.learner import Learner
+
+OBS, ACT, BATCH, HIDDEN, BUFFER = 31, 2, 256, 256, 100_000
+
+
+def mlp(i: int, o: int) -> nn.Sequential:
+    return nn.Sequential(nn.Linear(i, HIDDEN), nn.ReLU(), nn.Linear(HIDDEN, HIDDEN), nn.ReLU(), nn.Linear(HIDDEN, o))
+
+
+class Buffer:
+    def __init__(self) -> None:
+        self.obs = torch.randn(BUFFER, OBS)
+        self.act = torch.rand(BUFFER, ACT) * 2 - 1
+        self.rew = torch.randn(BUFFER, 1)
+        self.nobs = torch.randn(BUFFER, OBS)
+        self.done = torch.rand(BUFFER, 1) < 0.01
+
+    def sample(self) -> tuple[torch.Tensor, ...]:
+        idx = torch.randint(BUFFER, (BATCH,))
+        return self.obs[idx], self.act[idx], self.rew[idx], self.nobs[idx], self.done[idx].float()
+
+
+def soft_update(target: nn.Module, source: nn.Module, tau: float) -> None:
+    with torch.no_grad():
+        torch._foreach_lerp_(list(target.parameters()), list(source.parameters()), tau)
+
+
+class PlainSAC:
+    """Textbook SAC update in plain PyTorch (tanh-Gaussian actor, twin Q, auto temperature)."""
+
+    def __init__(self) -> None:
+        self.actor = mlp(OBS, 2 * ACT)
+        self.q = nn.ModuleList([mlp(OBS + ACT, 1), mlp(OBS + ACT, 1)])
+        self.q_t = copy.deepcopy(self.q)
+        self.log_alpha = torch.zeros((), requires_grad=True)
+        self.opt_a = torch.optim.Adam(self.actor.parameters(), 3e-4, foreach=True)
+        self.opt_q = torch.optim.Adam(self.q.parameters(), 3e-4, foreach=True)
+        self.opt_alpha = torch.optim.Adam([self.log_alpha], 3e-4, foreach=True)
+        self.target_entropy = -float(ACT)
+
+    def _sample(self, obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        loc, pre_scale = self.actor(obs).chunk(2, -1)
+        scale = nn.functional.softplus(pre_scale) + 1e-4
+        u = loc + scale * torch.randn_like(loc)
+        a = torch.tanh(u)
+        logp = (torch.distributions.Normal(loc, scale).log_prob(u) - torch.log1p(-a.pow(2) + 1e-6)).sum(-1, True)
+        return a, logp
+
+    def _qmin(self, nets: nn.ModuleList, obs: torch.Tensor, act: torch.Tensor) -> torch.Tensor:
+        x = torch.cat([obs, act], -1)
+        return torch.min(nets[0](x), nets[1](x))
+
+    def update(self, buf: Buffer) -> None:
+        obs, act, rew, nobs, done = buf.sample()
+        alpha = self.log_alpha.exp().detach()
+        with torch.no_grad():
+            na, nlogp = self._sample(nobs)
+            y = rew + 0.99 * (1 - done) * (self._qmin(self.q_t, nobs, na) - alpha * nlogp)
+        x = torch.cat([obs, act], -1)
+        loss_q = sum(nn.functional.mse_loss(q(x), y) for q in self.q)
+        a, logp = self._sample(obs)
+        loss_a = (alpha * logp - self._qmin(self.q, obs, a)).mean()
+        loss_alpha = -(self.log_alpha * (logp.detach() + self.target_entropy)).mean()
+        self.opt_q.zero_grad()
+        self.opt_a.zero_grad()
+        self.opt_alpha.zero_grad()
+        loss_q.backward(inputs=list(self.q.parameters()))
+        loss_a.backward(inputs=list(self.actor.parameters()))
+        loss_alpha.backward()
+        self.opt_q.step()
+        self.opt_a.step()
+        self.opt_alpha.step()
+        soft_update(self.q_t, self.q, 0.005)
+
+
+class PlainTD3:
+    """Textbook TD3 update in plain PyTorch (target smoothing, twin Q, policy delay 2)."""
+
+    def __init__(self) -> None:
+        self.actor = nn.Sequential(mlp(OBS, ACT), nn.Tanh())
+        self.actor_t = copy.deepcopy(self.actor)
+        self.q = nn.ModuleList([mlp(OBS + ACT, 1), mlp(OBS + ACT, 1)])
+        self.q_t = copy.deepcopy(self.q)
+        self.opt_a = torch.optim.Adam(self.actor.parameters(), 3e-4, foreach=True)
+        self.opt_q = torch.optim.Adam(self.q.parameters(), 3e-4, foreach=True)
+        self.n = 0
+
+    def update(self, buf: Buffer) -> None:
+        self.n += 1
+        obs, act, rew, nobs, done = buf.sample()
+        with torch.no_grad():
+            noise = (torch.randn_like(act) * 0.2).clamp(-0.5, 0.5)
+            na = (self.actor_t(nobs) + noise).clamp(-1, 1)
+            xn = torch.cat([nobs, na], -1)
+            y = rew + 0.99 * (1 - done) * torch.min(self.q_t[0](xn), self.q_t[1](xn))
+        x = torch.cat([obs, act], -1)
+        loss_q = sum(nn.functional.mse_loss(q(x), y) for q in self.q)
+        self.opt_q.zero_grad()
+        loss_q.backward()
+        self.opt_q.step()
+        if self.n % 2 == 0:
+            loss_a = -self.q[0](torch.cat([obs, self.actor(obs)], -1)).mean()
+            self.opt_a.zero_grad()
+            loss_a.backward(inputs=list(self.actor.parameters()))
+            self.opt_a.step()
+            soft_update(self.q_t, self.q, 0.005)
+            soft_update(self.actor_t, self.actor, 0.005)
+
+
+class Ours:
+    """Our registry-built learner sampling from a torchrl TensorDictReplayBuffer."""
+
+    def __init__(self, algo: str) -> None:
+        from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+
+        env_cfg = OmegaConf.to_container(OmegaConf.load("conf/env/spherenav_stage1.yaml"))
+        algo_cfg = OmegaConf.to_container(OmegaConf.load(f"conf/algo/{algo}.yaml"))
+        algo_cfg["batch_size"] = BATCH
+        env = make_env(env_cfg, None, 0, None)
+        assert env.observation_spec["observation"].shape[-1] == OBS
+        self.learner = Learner(build_algorithm(algo_cfg, env))
+        td = env.fake_tensordict().expand(BUFFER).clone()
+        td["observation"] = torch.randn(BUFFER, OBS)
+        td["next", "observation"] = torch.randn(BUFFER, OBS)
+        td["action"] = torch.rand(BUFFER, ACT) * 2 - 1
+        td["next", "reward"] = torch.randn(BUFFER, 1)
+        td["next", "done"] = torch.rand(BUFFER, 1) < 0.01
+        td["next", "terminated"] = td["next", "done"].clone()
+        self.rb = TensorDictReplayBuffer(storage=LazyTensorStorage(BUFFER), batch_size=BATCH)
+        self.rb.extend(td.select("observation", "action", ("next", "observation"), ("next", "reward"),
+                                 ("next", "done"), ("next", "terminated")))
+        env.close()
+
+    def update(self, _buf: Buffer) -> None:
+        self.learner.update(self.rb.sample())
+
+
+def rate(model: object, buf: Buffer, n: int) -> float:
+    for _ in range(10):
+        model.update(buf)
+    t = time.perf_counter()
+    for _ in range(n):
+        model.update(buf)
+    return n / (time.perf_counter() - t)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--updates", type=int, default=300)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--algos", nargs="+", default=["sac", "td3"])
+    args = ap.parse_args()
+    torch.manual_seed(0)
+    buf = Buffer()
+    plain = {"sac": PlainSAC, "td3": PlainTD3}
+    print(f"{'algo':<6}{'threads':>8}{'ours upd/s':>12}{'plain upd/s':>13}{'ratio':>8}")
+    for algo in args.algos:
+        for threads in args.threads:
+            torch.set_num_threads(threads)
+            ours, base = Ours(algo), plain[algo]()
+            r_ours, r_base = [], []
+            for _ in range(args.repeats):
+                r_ours.append(rate(ours, buf, args.updates))
+                r_base.append(rate(base, buf, args.updates))
+            o, b = statistics.median(r_ours), statistics.median(r_base)
+            print(f"{algo:<6}{threads:>8}{o:>12.1f}{b:>13.1f}{o / b:>8.2f}", flush=True)
+
+
+if __name__ == "__main__":
+    main()

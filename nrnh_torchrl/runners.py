@@ -1,0 +1,60 @@
+"""Training runners by kind: ``algo.kind`` picks one (default ``offpolicy``).
+
+A runner gets the plain config, the run folder and an optional resume state, and returns the run's
+result fields; :func:`nrnh_torchrl.pipeline.run` adds the common ones and writes ``summary.json``.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from pathlib import Path
+
+from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.envs import make_env, reward_term_names
+from nrnh_torchrl.errors import CheckpointError
+from nrnh_torchrl.offpolicy import OffPolicyPhase
+from nrnh_torchrl.registry import Registry
+from nrnh_torchrl.run_logger import make_logger
+
+log = logging.getLogger(__name__)
+
+Runner = Callable[[dict, Path, "dict | None"], dict]
+RUNNERS: Registry[Runner] = Registry("algo.kind")
+
+
+def exp_name(plain: dict) -> str:
+    return f"{plain['env']['name']}_{plain['algo']['name']}_s{plain['seed']}"
+
+
+@RUNNERS.register("offpolicy")
+def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
+    """Collector + replay + registry algorithm, evaluated deterministically on separate seeds."""
+    env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
+    train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"])
+    eval_env = make_env(env_cfg, reward_cfg, seed + int(plain["eval"]["seed_offset"]), plain["obs_norm"])
+    logger = None
+    try:
+        parts = build_algorithm(plain["algo"], train_env)
+        logger = make_logger(plain["logger"], run_dir, exp_name(plain))
+        phase = OffPolicyPhase(plain, run_dir, train_env, eval_env, parts, logger, reward_term_names(train_env))
+        if resume is not None:
+            try:
+                phase.load_state_dict(resume["state"])
+            except (RuntimeError, KeyError, ValueError) as exc:
+                raise CheckpointError(f"checkpoint {resume['path']} does not match this config: {exc}") from exc
+        result = phase.run()
+        return {
+            "frames": phase.progress.frames,
+            "episodes": phase.progress.episodes,
+            "updates": phase.learner.updates,
+            "eval": result["final_eval"],
+            "eval_history": phase.progress.eval_history,
+            "checkpoints": list(phase.checkpoints_written),
+        }
+    finally:
+        if logger is not None:
+            logger.close()
+        for env in (train_env, eval_env):
+            if not env.is_closed:
+                env.close()

@@ -1,0 +1,80 @@
+"""Every config option composes, and bad values fail at start-up with one clear line."""
+
+from pathlib import Path
+
+import pytest
+from hydra.errors import ConfigCompositionException
+from omegaconf import OmegaConf
+
+from nrnh_torchrl.config_check import check_config
+from nrnh_torchrl.errors import ConfigError
+from tests.conftest import CONF, compose_cfg, run_train_subprocess
+
+
+def options(group: str) -> list[str]:
+    return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
+
+
+@pytest.mark.parametrize("env", options("env"))
+def test_every_env_composes_with_every_algo_and_logger(env):
+    for algo in options("algo"):
+        for logger in options("logger"):
+            cfg = compose_cfg([f"env={env}", f"algo={algo}", f"logger={logger}"])
+            check_config(OmegaConf.to_container(cfg, resolve=True))
+            assert cfg.env.name == env and cfg.algo.name == algo
+
+
+@pytest.mark.parametrize("reward", options("reward"))
+def test_every_reward_composes(reward):
+    cfg = compose_cfg([f"reward={reward}"])
+    check_config(OmegaConf.to_container(cfg, resolve=True))
+    assert cfg.reward.name == reward
+
+
+def test_expected_option_names_exist():
+    envs = set(options("env"))
+    for name in ["spherenav_baseline", "spherenav_final", "spherenav_controlled_static",
+                 "spherenav_controlled_dynamic"] + [f"spherenav_stage{i}" for i in range(1, 7)]:
+        assert name in envs
+    rewards = set(options("reward"))
+    for name in ["baseline", "refined", "final", "controlled", "curriculum"]:
+        assert f"spherenav_{name}" in rewards
+    assert {"sac", "td3", "ddpg"} <= set(options("algo"))
+    assert {"wandb", "csv", "tensorboard", "none"} <= set(options("logger"))
+
+
+def test_unknown_group_value_lists_choices():
+    with pytest.raises(ConfigCompositionException, match="sac"):
+        compose_cfg(["algo=nope"])
+
+
+def test_unknown_key_is_rejected():
+    with pytest.raises(ConfigCompositionException, match="total_framez"):
+        compose_cfg(["train.total_framez=10"])
+
+
+@pytest.mark.parametrize(
+    "override, message",
+    [
+        ("train.total_frames=-5", "train.total_frames=-5 is invalid; expected an integer >= 1"),
+        ("train.total_frames=abc", "train.total_frames='abc' is invalid"),
+        ("eval.episodes=0", "eval.episodes=0 is invalid"),
+        ("algo.gamma=1.5", "algo.gamma=1.5 is invalid"),
+        ("threads=zero", "threads='zero' is invalid"),
+        ("reward.terms.safety=3", "reward.terms.safety=3 is invalid"),
+    ],
+)
+def test_wrong_type_or_range_is_one_clear_line(override, message):
+    cfg = OmegaConf.to_container(compose_cfg([override]), resolve=True)
+    with pytest.raises(ConfigError) as info:
+        check_config(cfg)
+    assert message in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_train_py_prints_one_line_error_and_exits_2(tmp_path: Path):
+    proc = run_train_subprocess(["train.total_frames=-1", "logger=none"], cwd=tmp_path, timeout=120)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines()[-1] == (
+        "error: train.total_frames=-1 is invalid; expected an integer >= 1"
+    )

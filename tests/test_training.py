@@ -1,0 +1,62 @@
+"""Each algorithm trains a few hundred frames end to end; summary, checkpoints and resume behave."""
+
+import json
+
+import pytest
+
+from nrnh_torchrl.checkpoint import CheckpointManager
+from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.pipeline import run
+from tests.conftest import compose_cfg
+
+REQUIRED_EVAL = {"n", "success_rate", "success_ci", "collision_rate", "timeout_rate", "mean_return", "mean_length"}
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3", "ddpg"])
+def test_algorithm_trains_and_writes_summary(algo, tiny, tmp_path):
+    cfg = compose_cfg(tiny + [f"algo={algo}", "env=spherenav_stage1", "reward=spherenav_curriculum"])
+    summary = run(cfg, run_dir=tmp_path)
+    on_disk = json.loads((tmp_path / "summary.json").read_text())
+    assert on_disk == json.loads(json.dumps(summary))
+    assert {"env", "algo", "seed", "frames", "episodes", "eval"} <= set(on_disk)
+    assert REQUIRED_EVAL <= set(on_disk["eval"])
+    assert on_disk["frames"] == 300 and on_disk["algo"] == algo and on_disk["env"] == "spherenav_stage1"
+    assert on_disk["eval"]["n"] == 2
+    lo, hi = on_disk["eval"]["success_ci"]
+    assert 0.0 <= lo <= on_disk["eval"]["success_rate"] <= hi <= 1.0
+    # learner really stepped: (300 - 100 random frames) * utd 1
+    assert on_disk["updates"] == 200
+    assert CheckpointManager(tmp_path).list(), "no checkpoint written"
+    # per-term episode sums reached the CSV logger
+    logs = list((tmp_path / "logs").rglob("*.csv"))
+    assert any("reward_terms" in p.name and "progress" in p.name for p in logs), [p.name for p in logs]
+
+
+def test_resume_continues_frame_count(tiny, tmp_path):
+    full = run(compose_cfg(tiny), run_dir=tmp_path)
+    assert full["frames"] == 300
+    mgr = CheckpointManager(tmp_path)
+    assert [p.name for p in mgr.list()] == ["ckpt_0000000100.pt", "ckpt_0000000200.pt", "ckpt_0000000300.pt"]
+    # make it look like a run killed after its 200-frame checkpoint
+    mgr.path_for(300).unlink()
+    (tmp_path / "summary.json").unlink()
+    resumed = run(compose_cfg([f"resume={tmp_path}"]))
+    assert resumed["frames"] == 300 and resumed["run_dir"] == str(tmp_path)
+    assert resumed["updates"] == full["updates"] == 200
+    assert resumed["resumed_from"] == str(tmp_path)
+    assert (tmp_path / "summary.json").is_file()
+    assert resumed["checkpoints"] == full["checkpoints"]
+
+
+def test_algorithm_refuses_discrete_action_space(tiny, tmp_path, monkeypatch):
+    import nrnh_torchrl.algorithms.registry as reg
+
+    monkeypatch.setattr(reg, "action_kind", lambda env: "discrete")
+    with pytest.raises(ConfigError, match="algo='sac' cannot drive a discrete action space"):
+        run(compose_cfg(tiny), run_dir=tmp_path)
+
+
+def test_unknown_reward_term_is_a_config_error(tiny, tmp_path):
+    cfg = compose_cfg(tiny + ["+reward.terms.bogus.weight=1.0"])
+    with pytest.raises(ConfigError, match="bogus"):
+        run(cfg, run_dir=tmp_path)
