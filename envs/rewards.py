@@ -1,8 +1,8 @@
 """Named reward terms and their weighted sum, built from a mapping ``{term: {weight: w, **params}}``.
 
-Each term's feature carries its own sign (penalties are ≤ 0), so weights are the positive magnitudes printed in the
-thesis. Setting a weight to 0 or leaving a term out ablates it. Terms read a :class:`RewardState` of plain floats,
-which the env refills in place every step.
+Each term's feature carries its own sign (penalties are ≤ 0), so weights are the positive magnitudes printed
+in the thesis. Setting a weight to 0 or leaving a term out ablates it. Terms read a :class:`RewardState` of
+plain floats, which the env refills in place every step.
 """
 
 from __future__ import annotations
@@ -40,7 +40,9 @@ def _clip_bounds(name: str, clip: Sequence[float | None] | None) -> tuple[float,
     if clip is None:
         return None
     if isinstance(clip, str) or not isinstance(clip, Sequence) or len(clip) != 2:
-        raise ValueError(f"{name}: clip={clip!r} is invalid; allowed: null or [low, high] (either may be null)")
+        raise ValueError(
+            f"{name}: clip={clip!r} is invalid; allowed: null or [low, high] (either may be null)"
+        )
     lo = -math.inf if clip[0] is None else float(clip[0])
     hi = math.inf if clip[1] is None else float(clip[1])
     if not lo <= hi:
@@ -207,13 +209,16 @@ class Terminal(RewardTerm):
 
 
 TERMS: dict[str, type[RewardTerm]] = {
-    cls.name: cls for cls in (Distance, Progress, Time, Control, Safety, Alignment, Slow, Stall, GoalShaping, Terminal)
+    cls.name: cls
+    for cls in (Distance, Progress, Time, Control, Safety, Alignment, Slow, Stall, GoalShaping, Terminal)
 }
 
 
 def term_params(name: str) -> tuple[str, ...]:
     """The parameter names a term accepts (besides ``weight``)."""
-    return tuple(p for p in inspect.signature(TERMS[name].__init__).parameters if p != "self")
+    params = inspect.signature(TERMS[name].__init__).parameters.values()
+    named = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
+    return tuple(p.name for p in params if p.kind in named and p.name != "self")
 
 
 def build_term(name: str, params: Mapping[str, Any]) -> RewardTerm:
@@ -236,14 +241,20 @@ class WeightedReward:
 
     def __init__(self, terms: Mapping[str, Mapping[str, Any]]) -> None:
         if not isinstance(terms, Mapping):
-            raise ValueError(f"reward={terms!r} is invalid; allowed: a mapping term -> {{weight: w, **params}}")
+            raise ValueError(
+                f"reward={terms!r} is invalid; allowed: a mapping term -> {{weight: w, **params}}"
+            )
         pairs = []
         for name, spec in terms.items():
             if not isinstance(spec, Mapping) or "weight" not in spec:
-                raise ValueError(f"reward term {name!r}: {spec!r} is invalid; expected {{weight: w, **params}}")
+                raise ValueError(
+                    f"reward term {name!r}: {spec!r} is invalid; expected {{weight: w, **params}}"
+                )
             weight = spec["weight"]
             if isinstance(weight, bool) or not isinstance(weight, Real) or not math.isfinite(weight):
-                raise ValueError(f"reward term {name!r}: weight={weight!r} is invalid; allowed: a finite number")
+                raise ValueError(
+                    f"reward term {name!r}: weight={weight!r} is invalid; allowed: a finite number"
+                )
             params = {k: v for k, v in spec.items() if k != "weight"}
             pairs.append((float(weight), build_term(str(name), params)))
         self.names: tuple[str, ...] = tuple(str(name) for name in terms)
@@ -256,4 +267,4 @@ class WeightedReward:
         """Write the weighted term values into ``out`` (in :attr:`names` order) and return their sum."""
         values = [w * term(state) for w, term in self._pairs]
         out[:] = values
-        return math.fsum(values)
+        return sum(values)

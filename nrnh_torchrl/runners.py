@@ -58,3 +58,6 @@ def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
         for env in (train_env, eval_env):
             if not env.is_closed:
                 env.close()
+
+
+from nrnh_torchrl import tabular  # noqa: E402,F401  (registers the "tabular" runner)  isort:skip

@@ -16,6 +16,7 @@ OBSTACLE_HEIGHT = 1.0
 PARK_POSITION = (0.0, 0.0, -50.0)
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 
+FLOOR_RGBA = (0.90, 0.90, 0.88, 1.0)
 WALL_RGBA = (0.45, 0.45, 0.50, 1.0)
 BOX_RGBA = (0.60, 0.42, 0.25, 1.0)
 CYLINDER_RGBA = (0.85, 0.30, 0.20, 1.0)
@@ -23,10 +24,14 @@ ROBOT_RGBA = (0.15, 0.35, 0.85, 1.0)
 GOAL_RGBA = (0.10, 0.75, 0.25, 0.8)
 
 
-def _static_box(client: int, center: Sequence[float], half_extents: Sequence[float], rgba: Sequence[float]) -> int:
+def _static_box(
+    client: int, center: Sequence[float], half_extents: Sequence[float], rgba: Sequence[float]
+) -> int:
     return p.createMultiBody(
         baseMass=0.0,
-        baseCollisionShapeIndex=p.createCollisionShape(p.GEOM_BOX, halfExtents=half_extents, physicsClientId=client),
+        baseCollisionShapeIndex=p.createCollisionShape(
+            p.GEOM_BOX, halfExtents=half_extents, physicsClientId=client
+        ),
         baseVisualShapeIndex=p.createVisualShape(
             p.GEOM_BOX, halfExtents=half_extents, rgbaColor=rgba, physicsClientId=client
         ),
@@ -49,6 +54,20 @@ def create_walls(
         ((a + t / 2.0, a / 2.0, hz), along_y),
     )
     return tuple(_static_box(client, c, he, WALL_RGBA) for c, he in placements)
+
+
+def create_floor(client: int, arena_size: float, thickness: float = 0.002) -> int:
+    """A visual-only floor tile over [0, A]² (PyBullet's plane shape has no visual for the TinyRenderer)."""
+    half = (arena_size / 2.0, arena_size / 2.0, thickness / 2.0)
+    return p.createMultiBody(
+        baseMass=0.0,
+        baseCollisionShapeIndex=-1,
+        baseVisualShapeIndex=p.createVisualShape(
+            p.GEOM_BOX, halfExtents=half, rgbaColor=FLOOR_RGBA, physicsClientId=client
+        ),
+        basePosition=(arena_size / 2.0, arena_size / 2.0, -thickness / 2.0),
+        physicsClientId=client,
+    )
 
 
 def create_sphere(
@@ -81,7 +100,9 @@ def create_sphere(
     return body
 
 
-def create_marker(client: int, position: Sequence[float], radius: float, rgba: Sequence[float] = GOAL_RGBA) -> int:
+def create_marker(
+    client: int, position: Sequence[float], radius: float, rgba: Sequence[float] = GOAL_RGBA
+) -> int:
     """A visual-only sphere (no collision shape: rays and contacts ignore it), e.g. the goal for rendering."""
     return p.createMultiBody(
         baseMass=0.0,
@@ -99,8 +120,8 @@ class ObstaclePool:
 
     PyBullet never frees a removed body or collision shape (about 3.6 kB per create/remove cycle was measured
     here), so rebuilding obstacles every episode would grow memory without bound over a long run. Sizes are
-    keyed on a grid of ``resolution`` metres (the sampler draws sizes on the same grid) and each body is created
-    once per size, then repositioned.
+    keyed on a grid of ``resolution`` metres (the sampler draws sizes on the same grid) and each body is
+    created once per size, then repositioned.
     """
 
     def __init__(self, client: int, resolution: float, height: float = OBSTACLE_HEIGHT) -> None:
@@ -121,14 +142,20 @@ class ObstaclePool:
         if key[0] == "box":
             half = (key[1] * res, key[2] * res, hz)
             collision = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=client)
-            visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=BOX_RGBA, physicsClientId=client)
+            visual = p.createVisualShape(
+                p.GEOM_BOX, halfExtents=half, rgbaColor=BOX_RGBA, physicsClientId=client
+            )
         else:
             radius = key[1] * res
             collision = p.createCollisionShape(
                 p.GEOM_CYLINDER, radius=radius, height=self.height, physicsClientId=client
             )
             visual = p.createVisualShape(
-                p.GEOM_CYLINDER, radius=radius, length=self.height, rgbaColor=CYLINDER_RGBA, physicsClientId=client
+                p.GEOM_CYLINDER,
+                radius=radius,
+                length=self.height,
+                rgbaColor=CYLINDER_RGBA,
+                physicsClientId=client,
             )
         self.created += 1
         return p.createMultiBody(

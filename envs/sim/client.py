@@ -10,11 +10,10 @@ import pybullet as p
 
 GRAVITY = -9.8
 TIMESTEP = 1.0 / 240.0
-GROUND_RGBA = (0.85, 0.85, 0.85, 1.0)
 
 
 class PhysicsClient:
-    """Owns one ``p.DIRECT`` connection; every call in this package passes its ``id`` as ``physicsClientId``."""
+    """Owns one ``p.DIRECT`` connection; every call in this package passes ``id`` as ``physicsClientId``."""
 
     def __init__(self, timestep: float = TIMESTEP, gravity: float = GRAVITY) -> None:
         self.id = p.connect(p.DIRECT)
@@ -30,7 +29,6 @@ class PhysicsClient:
         self.plane = p.createMultiBody(
             baseMass=0.0,
             baseCollisionShapeIndex=p.createCollisionShape(p.GEOM_PLANE, physicsClientId=cid),
-            baseVisualShapeIndex=p.createVisualShape(p.GEOM_PLANE, rgbaColor=GROUND_RGBA, physicsClientId=cid),
             physicsClientId=cid,
         )
 

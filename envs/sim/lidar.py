@@ -1,20 +1,23 @@
 """A planar lidar: ``n_rays`` horizontal rays at equal angular spacing, cast with one ``rayTestBatch``.
 
 Ray k points at angle 2πk/n from the world +x axis (counter-clockwise, world frame). Rays start on a circle of
-``start_offset`` around the centre (the robot's surface), so the robot's own body can never be hit, but ranges are
-reported from the centre and capped at ``max_range``.
+``start_offset`` around the centre (the robot's surface), so the robot's own body can never be hit, but ranges
+are reported from the centre and capped at ``max_range``.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from operator import itemgetter
 
 import numpy as np
 import pybullet as p
 
+_FRACTION = itemgetter(2)  # rayTestBatch hit tuple: (body, link, fraction, position, normal)
+
 
 class PlanarLidar:
-    """Precomputes the ray offsets once; :meth:`scan` costs one ``rayTestBatch`` plus a few array operations."""
+    """Precomputes the ray offsets once; :meth:`scan` is one ``rayTestBatch`` plus a few array operations."""
 
     def __init__(
         self,
@@ -49,17 +52,17 @@ class PlanarLidar:
         return 1.0 if self.report_fraction else self.max_range
 
     def scan(self, center: Sequence[float]) -> np.ndarray:
-        """Ranges (m) from ``center`` to the first hit along each ray, or the raw hit fractions in fraction mode.
+        """Ranges (m) from ``center`` to the first hit along each ray, or raw hit fractions in fraction mode.
 
-        Fraction mode reproduces the published thesis code, which fed ``rayTestBatch``'s hit fraction (0–1 of the
-        ray's length) to the agent as if it were metres.
+        Fraction mode reproduces the published thesis code, which fed ``rayTestBatch``'s hit fraction (0–1 of
+        the ray's length) to the agent as if it were metres.
         """
         np.add(center, self._near, out=self._from)
         np.add(center, self._far, out=self._to)
         hits = p.rayTestBatch(self._from, self._to, physicsClientId=self._client)
-        fractions = np.fromiter((hit[2] for hit in hits), dtype=np.float64, count=self.n_rays)
+        fractions = np.fromiter(map(_FRACTION, hits), dtype=np.float64, count=self.n_rays)
         if self.report_fraction:
             return fractions
         fractions *= self._span
         fractions += self.start_offset
-        return fractions
+        return np.minimum(fractions, self.max_range, out=fractions)

@@ -12,6 +12,7 @@ Positions are clipped to [low, high] per axis (the arena shrunk by a margin).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -48,7 +49,7 @@ def sinusoidal_parameters(
     omega_bounds: tuple[float, float],
     dist: MotionDistribution = MotionDistribution(),
 ) -> MotionParameters:
-    """Draw sinusoidal parameters; an amplitude vector shorter than ``min_amplitude`` gets one axis redrawn."""
+    """Draw sinusoidal parameters; an amplitude shorter than ``min_amplitude`` gets one axis redrawn."""
     centers = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
     n = len(centers)
     amplitudes = rng.uniform(*dist.amplitude_range, size=(n, 2))
@@ -112,10 +113,12 @@ class ObstacleMotion:
         self._rng = rng
         # A non-wandering obstacle's target is its own ω, so smoothing (ω += s·(ω* − ω)) leaves it exact.
         self.omega_targets = self.omegas.copy()
-        self.retarget_in = np.full(n, np.inf)
+        self.time = 0.0
+        self.retarget_at = np.full(n, np.inf)  # sim time of each obstacle's next target redraw
         if k:
             self.omega_targets[self.wandering] = rng.uniform(*self.omega_bounds, size=k)
-            self.retarget_in[self.wandering] = rng.uniform(*dist.retarget_interval, size=k)
+            self.retarget_at[self.wandering] = rng.uniform(*dist.retarget_interval, size=k)
+        self._next_retarget = float(self.retarget_at.min()) if n else math.inf
         self._buf = np.empty((n, 2))
 
     def __len__(self) -> int:
@@ -128,16 +131,18 @@ class ObstacleMotion:
         np.sin(buf, out=buf)
         buf *= self.amplitudes
         buf += self.centers
-        np.clip(buf, self.low, self.high, out=buf)
+        np.maximum(buf, self.low, out=buf)
+        np.minimum(buf, self.high, out=buf)
         return buf.copy()
 
     def advance(self, dt: float) -> None:
-        """θ += ω·dt; redraw the targets whose timer ran out; ω ← ω + s·(ω* − ω)."""
+        """θ += ω·dt; redraw the targets whose time has come; ω ← ω + s·(ω* − ω)."""
         self.theta += self.omegas * dt
-        self.retarget_in -= dt
-        due = self.retarget_in <= 0.0
-        if due.any():
+        self.time += dt
+        if self.time >= self._next_retarget:  # a plain-float test keeps the common step free of array work
+            due = self.retarget_at <= self.time
             k = int(due.sum())
             self.omega_targets[due] = self._rng.uniform(*self.omega_bounds, size=k)
-            self.retarget_in[due] += self._rng.uniform(*self.dist.retarget_interval, size=k)
+            self.retarget_at[due] += self._rng.uniform(*self.dist.retarget_interval, size=k)
+            self._next_retarget = float(self.retarget_at.min())
         self.omegas += self.dist.smoothing * (self.omega_targets - self.omegas)

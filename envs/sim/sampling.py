@@ -104,7 +104,7 @@ class Layout:
 
 
 def _quantize(value: float, resolution: float) -> float:
-    return round(value / resolution) * resolution
+    return round(round(value / resolution) * resolution, 9)  # round again: no 0.7000000000000001
 
 
 def sample_boxes(rng: np.random.Generator, spec: LayoutSpec, anchors: Sequence[Region]) -> tuple[Box, ...]:
@@ -150,8 +150,9 @@ def sample_cylinders(
                 break
         else:
             raise SamplingError(
-                f"could not place dynamic cylinder {index + 1} of {spec.n_dynamic} in {spec.max_tries} tries: "
-                f"arena_size={spec.arena_size}, dynamic_clearance={spec.dynamic_clearance} leave too little room"
+                f"could not place dynamic cylinder {index + 1} of {spec.n_dynamic} in {spec.max_tries} "
+                f"tries: arena_size={spec.arena_size}, dynamic_clearance={spec.dynamic_clearance} leave too "
+                "little room"
             )
     return tuple(cylinders)
 
@@ -165,8 +166,8 @@ def sample_layout(
 ) -> Layout:
     """Boxes, cylinders and their motion; redrawn while an obstacle overlaps a known ``start``.
 
-    ``rng`` draws the geometry and the motion parameters (a fixed seed gives a fixed layout); ``motion_rng`` is
-    kept by the motion to redraw frequency targets during the episode.
+    ``rng`` draws the geometry and the motion parameters (a fixed seed gives a fixed layout); ``motion_rng``
+    is kept by the motion to redraw frequency targets during the episode.
     """
     margin = spec.motion.boundary_margin
     n_sin = spec.n_dynamic - spec.n_orbital
@@ -178,7 +179,9 @@ def sample_layout(
             sinusoidal_parameters(rng, centers[:n_sin], spec.omega_bounds, spec.motion),
             orbital_parameters(rng, centers[n_sin:], spec.omega_bounds, spec.motion),
         )
-        motion = ObstacleMotion(parts, margin, spec.arena_size - margin, spec.omega_bounds, motion_rng, spec.motion)
+        motion = ObstacleMotion(
+            parts, margin, spec.arena_size - margin, spec.omega_bounds, motion_rng, spec.motion
+        )
         layout = Layout(boxes, cylinders, motion)
         if start is None or layout.start_is_clear(start, spec):
             return layout

@@ -6,6 +6,6 @@ Adding an algorithm = one module here that registers a builder, plus ``conf/algo
 from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup
 from nrnh_torchrl.algorithms.registry import ALGORITHMS, build_algorithm
 
-from nrnh_torchrl.algorithms import ddpg, sac, td3  # noqa: E402,F401  (registration side effects)  isort:skip
+from nrnh_torchrl.algorithms import ddpg, deep_sarsa, dqn, sac, td3  # noqa: E402,F401  (registration)  isort:skip
 
 __all__ = ["ALGORITHMS", "AlgorithmParts", "OptimGroup", "build_algorithm"]

@@ -1,0 +1,23 @@
+# Thesis §3.3.2 controlled dynamic scene: 10 m arena, two moving cylinders, ω ∈ [0.35, 0.95].
+name: spherenav_controlled_dynamic
+id: SphereNav-v0
+family: spherenav
+intended_reward: spherenav_controlled
+# kwargs of gymnasium.make(id, **params); every preset value is listed so it can be overridden,
+# e.g. env.params.n_dynamic=3. Explicit values win over the preset.
+params:
+  preset: controlled_dynamic
+  arena_size: 10.0
+  n_static: 0
+  n_dynamic: 2
+  layout_seed: 5
+  goal: [7.8, 7.8]
+  success_radius: 0.55
+  max_steps: 1800
+  omega_range: [0.35, 0.95]
+  dynamic_speed_scale: 1.0
+  orbital_fraction: 0.0
+  observation: [lidar, goal_rel, velocity, goal_dir, goal_dist]
+  legacy_ground_contact_collision: false
+  legacy_lidar_fraction: false
+  force_shield: false

@@ -1,0 +1,20 @@
+# Thesis §3.3.2 controlled static scene: 10 m arena, two boxes in a fixed layout.
+name: spherenav_controlled_static
+id: SphereNav-v0
+family: spherenav
+intended_reward: spherenav_controlled
+# kwargs of gymnasium.make(id, **params); every preset value is listed so it can be overridden,
+# e.g. env.params.n_dynamic=3. Explicit values win over the preset.
+params:
+  preset: controlled_static
+  arena_size: 10.0
+  n_static: 2
+  n_dynamic: 0
+  layout_seed: 6
+  goal: [7.8, 7.8]
+  success_radius: 0.55
+  max_steps: 1800
+  observation: [lidar, goal_rel, velocity, goal_dir, goal_dist]
+  legacy_ground_contact_collision: false
+  legacy_lidar_fraction: false
+  force_shield: false

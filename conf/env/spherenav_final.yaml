@@ -1,0 +1,21 @@
+# Thesis §3.2.3 final design: obstacle-free 6 × 6 m arena, goal (4.8, 4.8), TD3 / SAC.
+name: spherenav_final
+id: SphereNav-v0
+family: spherenav
+intended_reward: spherenav_final
+# kwargs of gymnasium.make(id, **params); every preset value is listed so it can be overridden,
+# e.g. env.params.n_dynamic=3. Explicit values win over the preset.
+params:
+  preset: final
+  arena_size: 6.0
+  n_static: 0
+  n_dynamic: 0
+  goal: [4.8, 4.8]
+  start_low: 0.6
+  start_high: 1.5
+  success_radius: 0.45
+  max_steps: 1000
+  observation: [lidar, goal_rel, position, velocity, goal_dist]
+  legacy_ground_contact_collision: false
+  legacy_lidar_fraction: false
+  force_shield: false

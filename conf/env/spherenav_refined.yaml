@@ -1,0 +1,21 @@
+# Thesis §3.2.2 refined safety-aware scene (the thesis's 4.8 m inset arena, modelled as 5 m).
+name: spherenav_refined
+id: SphereNav-v0
+family: spherenav
+intended_reward: spherenav_refined
+# kwargs of gymnasium.make(id, **params); every preset value is listed so it can be overridden,
+# e.g. env.params.n_dynamic=3. Explicit values win over the preset.
+params:
+  preset: refined
+  arena_size: 5.0
+  n_static: 0
+  n_dynamic: 0
+  goal: [4.0, 4.0]
+  start_low: 0.8
+  start_high: 1.8
+  success_radius: 0.45
+  max_steps: 1000
+  observation: [lidar, goal_rel, position, velocity, goal_dist]
+  legacy_ground_contact_collision: false
+  legacy_lidar_fraction: false
+  force_shield: false

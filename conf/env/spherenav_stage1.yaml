@@ -1,0 +1,21 @@
+# Thesis §3.4.2 curriculum stage 1 (Table 5 row 1).
+name: spherenav_stage1
+id: SphereNav-v0
+family: spherenav
+intended_reward: spherenav_curriculum
+# kwargs of gymnasium.make(id, **params); every preset value is listed so it can be overridden,
+# e.g. env.params.n_dynamic=3. Explicit values win over the preset.
+params:
+  preset: stage1
+  arena_size: 10.0
+  n_static: 2
+  n_dynamic: 1
+  dynamic_speed_scale: 0.45
+  orbital_fraction: 0.0
+  goal: null
+  max_steps: 1800
+  success_radius: 0.55
+  observation: [lidar, goal_rel, velocity, goal_dir, goal_dist]
+  legacy_ground_contact_collision: false
+  legacy_lidar_fraction: false
+  force_shield: false

@@ -1,0 +1,13 @@
+# Thesis §3.4.3 curriculum reward (stages 1-6).
+# Passed to the env as reward=; set a weight to 0 or delete a term to ablate it.
+name: spherenav_curriculum
+terms:
+  progress: {weight: 12.0}
+  time: {weight: 0.015}
+  control: {weight: 0.01, norm: squared}
+  safety: {weight: 8.0, margin: 0.9, power: 2.0, normalize: true}
+  alignment: {weight: 0.2, clip: null}
+  slow: {weight: 0.04, margin: 1.1, normalize: true}
+  goal_shaping: {weight: 0.25, kind: tanh}
+  stall: {weight: 0.01, threshold: 0.004}
+  terminal: {weight: 1.0, success: 220.0, collision: -180.0, timeout: 0.0}

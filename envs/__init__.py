@@ -1,0 +1,16 @@
+"""Gymnasium environments (PyBullet + NumPy only; nothing here imports torch).
+
+Importing this package registers ``SphereNav-v0``.
+"""
+
+import gymnasium
+
+from envs.sphere_nav import SphereNavEnv
+
+__all__ = ["SphereNavEnv"]
+
+if "SphereNav-v0" not in gymnasium.registry:
+    gymnasium.register(id="SphereNav-v0", entry_point="envs.sphere_nav:SphereNavEnv")
+
+if "UR3Reach-v0" not in gymnasium.registry:
+    gymnasium.register(id="UR3Reach-v0", entry_point="envs.ur3_reach:UR3ReachEnv")
