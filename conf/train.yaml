@@ -5,6 +5,8 @@ defaults:
   - algo: sac
   - logger: wandb
   - _self_
+  # a learning phase or job preset (`phase=perception`, ...): global-package configs that come after this file
+  - optional phase: null
 
 # train = one run; experiment presets may select another registered job (nrnh_torchrl/jobs.py)
 job: train

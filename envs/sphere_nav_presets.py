@@ -16,8 +16,6 @@ CURRICULUM_OBSERVATION = ("lidar", "goal_rel", "velocity", "goal_dir", "goal_dis
 # §3.2.2–3.3.2 order: 24 lidar + goal_rel + position + velocity + goal_dist = 31 dims.
 POSITION_OBSERVATION = ("lidar", "goal_rel", "position", "velocity", "goal_dist")
 
-_UNSET = object()
-
 
 def _fail(name: str, value: Any, allowed: str) -> ValueError:
     return ValueError(f"{name}={value!r} is invalid; allowed: {allowed}")
