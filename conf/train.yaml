@@ -19,12 +19,12 @@ device: cpu
 threads: auto
 
 train:
-  total_frames: 30000
+  total_frames: 20000
   frames_per_batch: 50
   init_random_frames: 2000
   # gradient updates per collected frame (update-to-data ratio)
   utd_ratio: 1.0
-  checkpoint_every_frames: 10000
+  checkpoint_every_frames: 5000
   save_replay_buffer: false
   keep_checkpoints: 3
   progress_bar: true
@@ -34,8 +34,8 @@ obs_norm:
   decay: 0.9999
 
 eval:
-  episodes: 20
-  every_frames: 10000
+  episodes: 50
+  every_frames: 5000
   # evaluation seeds are drawn from base seed + seed_offset, disjoint from training seeds
   seed_offset: 1000003
   # episodes of the final evaluation written to summary.json (defaults to eval.episodes)

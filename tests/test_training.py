@@ -60,3 +60,11 @@ def test_unknown_reward_term_is_a_config_error(tiny, tmp_path):
     cfg = compose_cfg(tiny + ["+reward.terms.bogus.weight=1.0"])
     with pytest.raises(ConfigError, match="bogus"):
         run(cfg, run_dir=tmp_path)
+
+
+def test_same_seed_same_summary(tiny, tmp_path):
+    a = run(compose_cfg(tiny + ["algo=td3", "seed=7"]), run_dir=tmp_path / "a")
+    b = run(compose_cfg(tiny + ["algo=td3", "seed=7"]), run_dir=tmp_path / "b")
+    c = run(compose_cfg(tiny + ["algo=td3", "seed=8"]), run_dir=tmp_path / "c")
+    assert a["eval"] == b["eval"] and a["eval_history"] == b["eval_history"]
+    assert a["eval_history"] != c["eval_history"]
