@@ -68,3 +68,19 @@ def test_same_seed_same_summary(tiny, tmp_path):
     c = run(compose_cfg(tiny + ["algo=td3", "seed=8"]), run_dir=tmp_path / "c")
     assert a["eval"] == b["eval"] and a["eval_history"] == b["eval_history"]
     assert a["eval_history"] != c["eval_history"]
+
+
+def test_checkpoint_carries_everything_and_optional_replay(tiny, tmp_path):
+    run(compose_cfg(tiny + ["train.save_replay_buffer=true", "train.total_frames=200"]), run_dir=tmp_path)
+    path, state = CheckpointManager(tmp_path).latest_good()
+    assert path.name == "ckpt_0000000200.pt"
+    for key in ("learner", "obs_norm", "progress", "rng", "config", "replay"):
+        assert key in state, key
+    assert set(state["learner"]["optimizers"]) == {"actor", "critic", "alpha"}
+    assert state["progress"]["frames"] == 200 and state["config"]["seed"] == 1
+
+    from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+
+    rb = TensorDictReplayBuffer(storage=LazyTensorStorage(5000))
+    rb.load_state_dict(state["replay"])
+    assert len(rb) == 200
