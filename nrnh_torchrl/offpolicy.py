@@ -9,7 +9,7 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -51,6 +51,8 @@ class Progress:
     episodes: int = 0
     eval_history: list[dict] = field(default_factory=list)
     recent_outcomes: list[str] = field(default_factory=list)
+    # set when stop_fn ended training before the budget (so a resumed run does not train on)
+    stopped_early: bool = False
 
 
 def finished_episodes(batch: TensorDictBase, term_names: list[str]) -> list[Episode]:
@@ -74,6 +76,15 @@ def finished_episodes(batch: TensorDictBase, term_names: list[str]) -> list[Epis
     return out
 
 
+def make_replay(algo: Mapping) -> TensorDictReplayBuffer:
+    """Uniform replay (the prioritized samplers need torchrl's C++ extension, which does not load here)."""
+    return TensorDictReplayBuffer(
+        storage=LazyTensorStorage(int(algo["buffer_size"])),
+        sampler=RandomSampler(),
+        batch_size=int(algo["batch_size"]),
+    )
+
+
 class OffPolicyPhase:
     """Trains one algorithm on one env to ``train.total_frames`` frames, resumable from a checkpoint."""
 
@@ -86,6 +97,9 @@ class OffPolicyPhase:
         parts: AlgorithmParts,
         logger: MetricLogger,
         term_names: list[str],
+        replay: TensorDictReplayBuffer | None = None,
+        stop_fn: Callable[[list[dict], int], bool] | None = None,
+        log_prefix: str = "",
     ) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
@@ -97,11 +111,10 @@ class OffPolicyPhase:
         self.term_names = term_names
         self.ckpts = CheckpointManager(self.run_dir, keep=cfg["train"]["keep_checkpoints"])
         algo = cfg["algo"]
-        self.replay = TensorDictReplayBuffer(
-            storage=LazyTensorStorage(int(algo["buffer_size"])),
-            sampler=RandomSampler(),
-            batch_size=int(algo["batch_size"]),
-        )
+        self.replay = replay if replay is not None else make_replay(algo)
+        # called after each periodic evaluation with (eval history, frames); True ends training early
+        self.stop_fn = stop_fn
+        self.log_prefix = log_prefix
         self.progress = Progress()
         self._update_credit = 0.0
         self.checkpoints_written: list[str] = []
@@ -164,16 +177,11 @@ class OffPolicyPhase:
 
     def _log_eval(self, result: dict) -> None:
         self.progress.eval_history.append({"frames": self.progress.frames, **result})
-        self.logger.log(
-            {
-                "eval/success_rate": result["success_rate"],
-                "eval/collision_rate": result["collision_rate"],
-                "eval/timeout_rate": result["timeout_rate"],
-                "eval/mean_return": result["mean_return"],
-                "eval/mean_length": result["mean_length"],
-            },
-            step=self.progress.frames,
-        )
+        keys = ("success_rate", "collision_rate", "timeout_rate", "mean_return", "mean_length")
+        self._log({f"eval/{k}": result[k] for k in keys})
+
+    def _log(self, metrics: Mapping[str, object]) -> None:
+        self.logger.log({self.log_prefix + k: v for k, v in metrics.items()}, step=self.progress.frames)
 
     # ---------------------------------------------------------------- loop
     def _updates_for(self, frames: int) -> int:
@@ -191,7 +199,7 @@ class OffPolicyPhase:
                        "train/collision": float(ep.outcome == "collision")}
             for name, value in (ep.terms or {}).items():
                 metrics[f"train/reward_terms/{name}"] = value
-            self.logger.log(metrics, step=self.progress.frames)
+            self._log(metrics)
 
     def _store(self, batch: TensorDictBase) -> None:
         flat = batch.reshape(-1)
@@ -200,16 +208,19 @@ class OffPolicyPhase:
         if flat.numel():
             self.replay.extend(flat.select(*REPLAY_KEYS, *self.parts.extra_replay_keys))
 
-    def run(self) -> dict:
+    def run(self, final_eval: bool = True) -> dict:
+        """Train to ``train.total_frames`` (or until ``stop_fn``), then evaluate on ``eval.final_episodes``."""
         tr, ev = self.cfg["train"], self.cfg["eval"]
         total = int(tr["total_frames"])
         fpb = int(tr["frames_per_batch"])
         remaining = total - self.progress.frames
         start = time.perf_counter()
-        if remaining > 0:
+        if remaining > 0 and not self.progress.stopped_early:
             self._collect(remaining, fpb, total, tr, ev)
-        final = self.evaluate(int(ev["final_episodes"]))
-        self._log_eval(final)
+        final = None
+        if final_eval:
+            final = self.evaluate(int(ev["final_episodes"]))
+            self._log_eval(final)
         self.save_checkpoint()
         return {"final_eval": final, "wall_time_s": time.perf_counter() - start}
 
@@ -245,13 +256,16 @@ class OffPolicyPhase:
                 if p.frames >= next_log:
                     next_log += every_log
                     fps = (p.frames - f0) / max(1e-9, time.perf_counter() - t0)
-                    self.logger.log({f"train/{k}": v for k, v in last_losses.items()} | {"train/fps": fps},
-                                    step=p.frames)
+                    self._log({f"train/{k}": v for k, v in last_losses.items()} | {"train/fps": fps})
                 if p.frames >= next_eval and p.frames < total:
                     next_eval += every_eval
                     result = self.evaluate(int(ev["episodes"]))
                     self._log_eval(result)
                     last_sr = result["success_rate"]
+                    if self.stop_fn is not None and self.stop_fn(p.eval_history, p.frames):
+                        p.stopped_early = True
+                        self.save_checkpoint()
+                        break
                 if p.frames >= next_ckpt and p.frames < total:
                     next_ckpt += every_ckpt
                     self.save_checkpoint()
