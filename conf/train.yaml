@@ -7,6 +7,8 @@ defaults:
   - _self_
   # a learning phase or job preset (`phase=perception`, ...): global-package configs that come after this file
   - optional phase: null
+  # multi-phase pipelines (`pipeline=curriculum`, ...)
+  - optional pipeline: null
 
 # train = one run; experiment presets may select another registered job (nrnh_torchrl/jobs.py)
 job: train

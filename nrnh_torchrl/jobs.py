@@ -25,3 +25,14 @@ def train_job(cfg: DictConfig) -> dict:
 
 def run_job(cfg: DictConfig) -> object:
     return JOBS.get(cfg.get("job", "train"))(cfg)
+
+
+from nrnh_torchrl.experiments import ur3_table3  # noqa: E402,F401  (registers the "ur3_table3" job)  isort:skip
+
+
+def _register_jobs() -> None:
+    """Import the modules whose jobs register themselves (kept last to avoid import cycles)."""
+    from nrnh_torchrl import curriculum  # noqa: F401
+
+
+_register_jobs()

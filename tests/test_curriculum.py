@@ -1,0 +1,128 @@
+"""Curriculum gate decisions, stage hand-over of weights and carry-over switches, gate log, resume."""
+
+import json
+import math
+
+import pytest
+import torch
+
+from nrnh_torchrl.curriculum import STATE_FILE, curriculum_job
+from nrnh_torchrl.curriculum_gate import Gate
+from nrnh_torchrl.offpolicy import OffPolicyPhase
+from tests.conftest import compose_cfg
+
+
+def ev(sr, cr=0.0, ret=100.0):
+    return {"success_rate": sr, "collision_rate": cr, "mean_return": ret}
+
+
+GATE = Gate(success_rate=0.75, collision_rate=0.15, window=3, max_success_std=0.05, max_return_cv=0.25)
+
+
+def test_gate_advances_on_stable_good_history():
+    d = GATE.decide([ev(0.9), ev(0.92), ev(0.91)], frames=400, min_frames=300, max_frames=500)
+    assert d.decision == "advance"
+
+
+@pytest.mark.parametrize(
+    "history, frames, why",
+    [
+        ([ev(0.9), ev(0.92), ev(0.91)], 200, "minimum budget"),
+        ([ev(0.9), ev(0.6)], 400, "SR 0.60 < 0.75"),
+        ([ev(0.9), ev(0.9), ev(0.9, cr=0.2)], 400, "CR 0.20 > 0.15"),
+        ([ev(0.9), ev(0.9)], 400, "stability window"),
+        ([ev(0.5), ev(1.0), ev(0.8)], 400, "SR std"),
+        ([ev(0.9, ret=10.0), ev(0.9, ret=200.0), ev(0.9, ret=100.0)], 400, "return std"),
+    ],
+)
+def test_gate_holds_with_reason(history, frames, why):
+    d = GATE.decide(history, frames=frames, min_frames=300, max_frames=500)
+    assert d.decision == "hold" and why in d.reason
+
+
+def test_gate_stops_at_budget():
+    d = GATE.decide([ev(0.2), ev(0.3), ev(0.25)], frames=500, min_frames=300, max_frames=500)
+    assert d.decision == "budget" and "maximum budget" in d.reason
+
+
+CUR = [
+    "pipeline=curriculum",
+    "curriculum.order=[stage1,stage2]",
+    "curriculum.budget_scale=0.001",
+    "curriculum.gate.episodes=2",
+    "curriculum.gate.every_frames=1000000000",
+    "logger=csv",
+    "train.progress_bar=false",
+    "train.init_random_frames=100",
+    "train.checkpoint_every_frames=100",
+    "algo.hidden_sizes=[32,32]",
+    "algo.batch_size=32",
+    "algo.buffer_size=5000",
+    "curriculum.stages.stage1.params.max_steps=60",
+    "curriculum.stages.stage2.params.max_steps=60",
+]
+
+
+@pytest.fixture
+def stage_probe(monkeypatch):
+    """Record the actor weights, temperature and replay size at the start and end of every stage."""
+    records = []
+    original = OffPolicyPhase.run
+
+    def probe(self, *args, **kwargs):
+        snap = lambda: {  # noqa: E731
+            "actor": [p.detach().clone() for p in self.parts.loss.actor_network_params.values(True, True)],
+            "log_alpha": float(self.parts.loss.log_alpha.detach()),
+            "replay": len(self.replay),
+        }
+        start = snap()
+        out = original(self, *args, **kwargs)
+        records.append({"start": start, "end": snap()})
+        return out
+
+    monkeypatch.setattr(OffPolicyPhase, "run", probe)
+    return records
+
+
+def run_curriculum(tmp_path, extra, monkeypatch):
+    monkeypatch.setattr("nrnh_torchrl.curriculum.hydra_run_dir", lambda: tmp_path)
+    return curriculum_job(compose_cfg(CUR + extra))
+
+
+def test_weights_and_carry_hand_over(tmp_path, monkeypatch, stage_probe):
+    summary = run_curriculum(tmp_path, [], monkeypatch)
+    assert list(summary["stages"]) == ["stage1", "stage2"]
+    assert summary["frames"] == 500 + 800
+    s1, s2 = stage_probe
+    # weights carry: stage 2 starts exactly where stage 1 ended, and stage 1 really trained them
+    assert all(torch.equal(a, b) for a, b in zip(s1["end"]["actor"], s2["start"]["actor"]))
+    assert not all(torch.equal(a, b) for a, b in zip(s1["start"]["actor"], s1["end"]["actor"]))
+    # default carries the replay buffer and the temperature
+    assert s2["start"]["replay"] == s1["end"]["replay"] == 500
+    assert s2["start"]["log_alpha"] == s1["end"]["log_alpha"] != 0.0
+    rows = json.loads((tmp_path / "gate_log.json").read_text())
+    assert [r["stage"] for r in rows] == ["stage1", "stage2"] and rows[-1]["decision"] == "budget"
+    assert (tmp_path / "gate_log.csv").read_text().count("\n") == 3
+
+
+def test_reset_switches(tmp_path, monkeypatch, stage_probe):
+    run_curriculum(tmp_path, ["curriculum.carry.replay=false", "curriculum.carry.entropy=false"], monkeypatch)
+    s1, s2 = stage_probe
+    assert s2["start"]["replay"] == 0
+    assert s2["start"]["log_alpha"] == pytest.approx(math.log(1.0)) != s1["end"]["log_alpha"]
+
+
+def test_resume_mid_stage(tmp_path, monkeypatch):
+    full = run_curriculum(tmp_path, [], monkeypatch)
+    state = json.loads((tmp_path / STATE_FILE).read_text())
+    # pretend the run was killed during stage 2 after its 300-frame checkpoint
+    del state["stages"]["stage2"]
+    state["total_frames"] = 500
+    (tmp_path / STATE_FILE).write_text(json.dumps(state))
+    ckpts = sorted((tmp_path / "stage2" / "checkpoints").glob("ckpt_*.pt"))
+    for path in ckpts:
+        if int(path.stem.split("_")[1]) > 300:
+            path.unlink()
+    resumed = curriculum_job(compose_cfg([f"resume={tmp_path}"]))
+    assert resumed["frames"] == full["frames"]
+    assert resumed["stages"]["stage2"]["frames"] == 800
