@@ -5,10 +5,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from torchrl.envs import EnvBase
-from torchrl.objectives import DDPGLoss, SoftUpdate, ValueEstimators
+from torchrl.objectives import DDPGLoss, ValueEstimators
 
-from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
-from nrnh_torchrl.algorithms.exploration import gaussian_exploration
+from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.algorithms.exploration import deterministic_policy_parts
 from nrnh_torchrl.algorithms.registry import ALGORITHMS
 from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize, q_critic
 
@@ -20,17 +20,8 @@ def build_ddpg(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
     materialize(env.fake_tensordict(), actor, critic)
     loss = DDPGLoss(actor, critic, loss_function=cfg.get("loss_function", "l2"), delay_actor=True, delay_value=True)
     loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))
-    groups = {
-        "critic": OptimGroup(adam(loss.value_network_params.values(True, True), cfg["critic_lr"]), ("loss_value",)),
-        "actor": OptimGroup(adam(loss.actor_network_params.values(True, True), cfg["actor_lr"]), ("loss_actor",)),
-    }
-    return AlgorithmParts(
-        loss=loss,
-        explore_policy=gaussian_exploration(actor, env.action_spec, cfg["exploration_sigma"]),
-        eval_policy=actor,
-        groups=groups,
-        target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
-    )
+    critic_params = loss.value_network_params.values(True, True)
+    return deterministic_policy_parts(cfg, env, actor, loss, critic_params, "loss_value")
 
 
 build_ddpg.action_spaces = ("continuous",)

@@ -44,7 +44,9 @@ class EpsilonSchedule:
         self.module.eps.copy_(torch.tensor(self.value(frames)))
 
 
-def value_method_parts(cfg: Mapping, env: EnvBase, actor: QValueActor, loss: LossModule, **hooks: object) -> AlgorithmParts:
+def value_method_parts(
+    cfg: Mapping, env: EnvBase, actor: QValueActor, loss: LossModule, **hooks: object
+) -> AlgorithmParts:
     """ε-greedy exploration around ``actor``, Adam on the loss's ``loss`` entry, a hard target copy."""
     eps = cfg["epsilon"]
     egreedy = EGreedyModule(env.action_spec, eps_init=float(eps["start"]), eps_end=float(eps["end"]),

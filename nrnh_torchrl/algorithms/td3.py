@@ -5,10 +5,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from torchrl.envs import EnvBase
-from torchrl.objectives import SoftUpdate, TD3Loss, ValueEstimators
+from torchrl.objectives import TD3Loss, ValueEstimators
 
-from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
-from nrnh_torchrl.algorithms.exploration import gaussian_exploration
+from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.algorithms.exploration import deterministic_policy_parts
 from nrnh_torchrl.algorithms.registry import ALGORITHMS
 from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize, q_critic
 
@@ -29,21 +29,8 @@ def build_td3(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
         deactivate_vmap=True,
     )
     loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))
-    delay = int(cfg["policy_delay"])
-    groups = {
-        "critic": OptimGroup(adam(loss.qvalue_network_params.values(True, True), cfg["critic_lr"]), ("loss_qvalue",)),
-        "actor": OptimGroup(
-            adam(loss.actor_network_params.values(True, True), cfg["actor_lr"]), ("loss_actor",), every=delay
-        ),
-    }
-    return AlgorithmParts(
-        loss=loss,
-        explore_policy=gaussian_exploration(actor, env.action_spec, cfg["exploration_sigma"]),
-        eval_policy=actor,
-        groups=groups,
-        target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
-        target_every=delay,
-    )
+    critic_params = loss.qvalue_network_params.values(True, True)
+    return deterministic_policy_parts(cfg, env, actor, loss, critic_params, "loss_qvalue", int(cfg["policy_delay"]))
 
 
 build_td3.action_spaces = ("continuous",)
