@@ -14,3 +14,6 @@ if "SphereNav-v0" not in gymnasium.registry:
 
 if "UR3Reach-v0" not in gymnasium.registry:
     gymnasium.register(id="UR3Reach-v0", entry_point="envs.ur3_reach:UR3ReachEnv")
+
+if "CarSearch-v0" not in gymnasium.registry:
+    gymnasium.register(id="CarSearch-v0", entry_point="envs.car_search:CarSearchEnv")

@@ -100,13 +100,14 @@ def solve_ik(
     """
     q = np.array(q0, dtype=float)
     lam2 = damping**2
-    for it in range(1, max_iter + 1):
+    iterations = 0
+    while iterations < max_iter:
         jac, pose = chain.jacobian(q)
         err = pose_error(pose, goal)
         if np.linalg.norm(err[:3]) < tol and np.linalg.norm(err[3:]) < rot_tol:
             break
-        dq = jac.T @ np.linalg.solve(jac @ jac.T + lam2 * np.eye(6), err)
-        q = q + dq
+        q = q + jac.T @ np.linalg.solve(jac @ jac.T + lam2 * np.eye(6), err)
+        iterations += 1
     err = pose_error(chain.fk(q), goal)
     pos_err, rot_err = float(np.linalg.norm(err[:3])), float(np.linalg.norm(err[3:]))
     ok = (
@@ -115,7 +116,7 @@ def solve_ik(
         and chain.within_limits(q)
         and float(np.max(np.abs(q - q0))) <= max_joint_step
     )
-    return IKResult(q=q, ok=ok, position_error=pos_err, iterations=it)
+    return IKResult(q=q, ok=ok, position_error=pos_err, iterations=iterations)
 
 
 def pose_at(orientation: np.ndarray, position: np.ndarray) -> np.ndarray:

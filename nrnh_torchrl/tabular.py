@@ -188,11 +188,12 @@ class TabularRun:
         every_eval, every_ckpt = int(ev["every_frames"]), int(tr["checkpoint_every_frames"])
         next_eval = (self.frames // every_eval + 1) * every_eval
         next_ckpt = (self.frames // every_ckpt + 1) * every_ckpt
-        total = int(self.algo["episodes"])
+        total, first = int(self.algo["episodes"]), True
         while self.episodes < total:
             eps = self.epsilon(self.episodes)
-            ep = run_episode(self.env, self.agent, eps, self.rng, learn=True,
-                             seed=self.seed if self.episodes == 0 else None)
+            # the first reset of this process is seeded (also after a resume: the env's episode log needs it)
+            ep = run_episode(self.env, self.agent, eps, self.rng, learn=True, seed=self.seed if first else None)
+            first = False
             self.episodes += 1
             self.frames += ep.length
             self.logger.log({"train/episode_return": ep.ret, "train/episode_length": ep.length, "train/epsilon": eps,

@@ -5,6 +5,7 @@ kind: tabular
 method: sarsa
 action_space: discrete
 env_obs: cell
+# training budget in episodes (Table 1's M; train.total_frames is not used by tabular runs)
 episodes: 500
 gamma: 0.75
 alpha: 0.3
