@@ -15,6 +15,12 @@ def test_wilson_known_values():
     assert hi == 1.0 and lo == pytest.approx(0.9630, abs=1e-4)
 
 
+def test_wilson_edges_are_exact():
+    for n in (1, 7, 100, 210):
+        assert wilson_interval(0, n)[0] == 0.0
+        assert wilson_interval(n, n)[1] == 1.0
+
+
 def test_wilson_narrows_with_n_and_contains_p():
     widths = []
     for n in (10, 100, 1000):
