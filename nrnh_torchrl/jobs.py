@@ -36,3 +36,4 @@ def _register_jobs() -> None:
 
 
 _register_jobs()
+from nrnh_torchrl import perception_job  # noqa: E402,F401  (registers the "perception" job)  isort:skip
