@@ -182,7 +182,8 @@ class Curriculum:
         cfg = stage_config(self.plain, stage)
         seed = int(self.plain["seed"]) + k * STAGE_SEED_STRIDE
         env = make_env(cfg["env"], cfg.get("reward"), seed, cfg["obs_norm"])
-        eval_env = make_env(cfg["env"], cfg.get("reward"), seed + int(cfg["eval"]["seed_offset"]), cfg["obs_norm"])
+        eval_env = make_env(cfg["env"], cfg.get("reward"), seed + int(cfg["eval"]["seed_offset"]), cfg["obs_norm"],
+                            frozen_norm=True)
         shape = tuple(env.observation_spec["observation"].shape)
         if shape != self.obs_shape:
             raise ConfigError(f"curriculum stage {stage!r} has observations of shape {shape}, but the agent was "

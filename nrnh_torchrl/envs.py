@@ -11,12 +11,14 @@ from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
+import torch
 from omegaconf import DictConfig, OmegaConf
 from torchrl.envs import (
     Compose,
     DoubleToFloat,
     GymWrapper,
     InitTracker,
+    ObservationNorm,
     RewardSum,
     StepCounter,
     TransformedEnv,
@@ -60,8 +62,14 @@ def make_env(
     reward_cfg: Mapping | None,
     seed: int,
     obs_norm: Mapping | None = None,
+    frozen_norm: bool = False,
 ) -> TransformedEnv:
-    """TorchRL env with StepCounter, InitTracker, DoubleToFloat, RewardSum and (optionally) VecNormV2."""
+    """TorchRL env with StepCounter, InitTracker, DoubleToFloat, RewardSum and (optionally) observation norm.
+
+    Training envs get VecNormV2 (running statistics). ``frozen_norm=True`` gives an ObservationNorm instead,
+    whose loc/scale :func:`copy_obs_stats` sets from a training env: an affine map, several times cheaper
+    per step than VecNormV2, for evaluation envs that must not update statistics anyway.
+    """
     gym_env = make_gym_env(env_cfg, reward_cfg)
     _, sample_info = gym_env.reset(seed=seed)
     base = GymWrapper(gym_env)
@@ -70,18 +78,38 @@ def make_env(
         base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
     transforms = [StepCounter(), InitTracker(), DoubleToFloat(), RewardSum()]
     if obs_norm is not None and obs_norm.get("enabled", True):
-        transforms.append(VecNormV2(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
+        dim = gym_env.observation_space.shape
+        if frozen_norm:
+            transforms.append(ObservationNorm(loc=torch.zeros(dim), scale=torch.ones(dim), in_keys=[OBS_KEY],
+                                              standard_normal=True))
+        else:
+            transforms.append(VecNormV2(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
     env = TransformedEnv(base, Compose(*transforms))
     env.set_seed(seed)
     return env
 
 
-def obs_normalizer(env: TransformedEnv) -> VecNormV2 | None:
-    """The env's VecNormV2 transform, if it has one."""
+def obs_normalizer(env: TransformedEnv) -> VecNormV2 | ObservationNorm | None:
+    """The env's observation normaliser (VecNormV2 or a frozen ObservationNorm), if it has one."""
     for t in env.transform:
-        if isinstance(t, VecNormV2):
+        if isinstance(t, VecNormV2 | ObservationNorm):
             return t
     return None
+
+
+def copy_obs_stats(src: TransformedEnv, dst: TransformedEnv) -> None:
+    """Give ``dst`` the current observation statistics of the training env ``src`` (frozen in ``dst``)."""
+    a, b = obs_normalizer(src), obs_normalizer(dst)
+    if a is None or b is None:
+        return
+    if isinstance(b, VecNormV2):
+        b.load_state_dict(a.state_dict())
+        b.freeze()
+        return
+    frozen = a.to_observation_norm() if isinstance(a, VecNormV2) else a
+    with torch.no_grad():
+        b.loc.copy_(frozen.loc)
+        b.scale.copy_(frozen.scale)
 
 
 def gym_unwrapped(env: TransformedEnv) -> gym.Env:

@@ -24,9 +24,9 @@ from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.checkpoint import CheckpointManager
-from nrnh_torchrl.envs import obs_normalizer
+from nrnh_torchrl.envs import copy_obs_stats, obs_normalizer
+from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
-from nrnh_torchrl.evaluation.rollout import run_episodes
 from nrnh_torchrl.learner import Learner
 from nrnh_torchrl.rng import rng_state, set_rng_state
 from nrnh_torchrl.run_logger import MetricLogger
@@ -161,12 +161,9 @@ class OffPolicyPhase:
     # ---------------------------------------------------------------- evaluation
     def evaluate(self, episodes: int) -> dict:
         """Deterministic evaluation with the training env's current observation statistics, frozen."""
-        src, dst = obs_normalizer(self.train_env), obs_normalizer(self.eval_env)
-        if src is not None and dst is not None:
-            dst.load_state_dict(src.state_dict())
-            dst.freeze()
+        copy_obs_stats(self.train_env, self.eval_env)
         ev = self.cfg["eval"]
-        eps = run_episodes(
+        eps = evaluate_direct(
             self.eval_env,
             self.parts.eval_policy,
             episodes,

@@ -32,7 +32,8 @@ def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
     """Collector + replay + registry algorithm, evaluated deterministically on separate seeds."""
     env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
     train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"])
-    eval_env = make_env(env_cfg, reward_cfg, seed + int(plain["eval"]["seed_offset"]), plain["obs_norm"])
+    eval_env = make_env(env_cfg, reward_cfg, seed + int(plain["eval"]["seed_offset"]), plain["obs_norm"],
+                        frozen_norm=True)
     logger = None
     try:
         parts = build_algorithm(plain["algo"], train_env)

@@ -38,9 +38,14 @@ def compose_cfg(overrides: list[str], config_name: str = "train") -> DictConfig:
 
 def run_train_subprocess(args: list[str], cwd: Path, timeout: int = 300) -> subprocess.CompletedProcess:
     """Run ``train.py`` as a user would; Hydra writes its run folder under ``cwd/outputs``."""
+    return run_script_subprocess("train.py", args, cwd, timeout)
+
+
+def run_script_subprocess(script: str, args: list[str], cwd: Path, timeout: int = 300) -> subprocess.CompletedProcess:
+    """Run a repository script (``train.py``, ``evaluate.py``) as a user would, from ``cwd``."""
     env = dict(os.environ, PYTHONPATH=str(ROOT), WANDB_MODE="offline")
     return subprocess.run(
-        [sys.executable, str(ROOT / "train.py"), *args],
+        [sys.executable, str(ROOT / script), *args],
         cwd=cwd,
         env=env,
         capture_output=True,

@@ -70,3 +70,24 @@ def test_obs_norm_statistics_move_and_round_trip():
         other.close()
     finally:
         env.close()
+
+
+def test_frozen_eval_norm_matches_training_statistics():
+    """The cheap ObservationNorm of an eval env normalises exactly as the training env's frozen VecNormV2."""
+    from nrnh_torchrl.envs import copy_obs_stats
+
+    cfg = env_cfg("spherenav_stage1")
+    train = make_env(cfg, None, seed=0, obs_norm={"enabled": True})
+    train.rollout(40)
+    fast = make_env(cfg, None, seed=5, obs_norm={"enabled": True}, frozen_norm=True)
+    slow = make_env(cfg, None, seed=5, obs_norm={"enabled": True})
+    try:
+        copy_obs_stats(train, fast)
+        copy_obs_stats(train, slow)
+        a, b = fast.reset()["observation"], slow.reset()["observation"]
+        assert torch.allclose(a, b, atol=1e-5), (a - b).abs().max()
+        assert not torch.allclose(a, make_env(cfg, None, seed=5, obs_norm=None).reset()["observation"])
+        check_env_specs(fast)
+    finally:
+        for e in (train, fast, slow):
+            e.close()

@@ -9,7 +9,7 @@ from torchrl.objectives import SACLoss, SoftUpdate, ValueEstimators
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
 from nrnh_torchrl.algorithms.registry import ALGORITHMS
-from nrnh_torchrl.models.actor_critic import materialize, q_critic, tanh_gaussian_actor
+from nrnh_torchrl.models.actor_critic import materialize, q_critic, tanh_gaussian_actor, tanh_gaussian_mode
 
 
 @ALGORITHMS.register("sac")
@@ -37,7 +37,7 @@ def build_sac(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
     return AlgorithmParts(
         loss=loss,
         explore_policy=actor,
-        eval_policy=actor,
+        eval_policy=tanh_gaussian_mode(actor, env.action_spec),
         groups=groups,
         target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
     )

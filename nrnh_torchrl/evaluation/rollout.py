@@ -6,7 +6,8 @@ evaluations of one run see the same set of episodes (common random numbers), dis
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from typing import TypeVar
 
 import torch
 from tensordict import TensorDictBase
@@ -17,6 +18,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
 
 MAX_EVAL_STEPS = 1_000_000
+T = TypeVar("T")
 
 
 def episode_from_rollout(td: TensorDictBase, term_names: Sequence[str] = ()) -> Episode:
@@ -36,6 +38,13 @@ def episode_from_rollout(td: TensorDictBase, term_names: Sequence[str] = ()) -> 
     )
 
 
+def map_episodes(env: EnvBase, episodes: int, seed: int, play: Callable[[EnvBase], T]) -> list[T]:
+    """Seed the env once, then ``play`` it ``episodes`` times deterministically (resets draw on, so episodes differ)."""
+    env.set_seed(seed)
+    with set_exploration_type(ExplorationType.DETERMINISTIC), torch.no_grad():
+        return [play(env) for _ in range(episodes)]
+
+
 def run_episodes(
     env: EnvBase,
     policy: TensorDictModuleBase,
@@ -44,10 +53,9 @@ def run_episodes(
     term_names: Sequence[str] = (),
 ) -> list[Episode]:
     """Run ``episodes`` deterministic episodes from a fresh seed; the env auto-resets between them."""
-    env.set_seed(seed)
-    out = []
-    with set_exploration_type(ExplorationType.DETERMINISTIC), torch.no_grad():
-        for _ in range(episodes):
-            td = env.rollout(MAX_EVAL_STEPS, policy=policy, break_when_any_done=True, auto_cast_to_device=False)
-            out.append(episode_from_rollout(td, term_names))
-    return out
+
+    def play(e: EnvBase) -> Episode:
+        td = e.rollout(MAX_EVAL_STEPS, policy=policy, break_when_any_done=True, auto_cast_to_device=False)
+        return episode_from_rollout(td, term_names)
+
+    return map_episodes(env, episodes, seed, play)

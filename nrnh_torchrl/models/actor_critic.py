@@ -45,6 +45,19 @@ def tanh_gaussian_actor(action_spec: TensorSpec, hidden_sizes: Sequence[int]) ->
     )
 
 
+def tanh_gaussian_mode(actor: ProbabilisticActor, action_spec: TensorSpec) -> TensorDictSequential:
+    """The deterministic action of :func:`tanh_gaussian_actor` without building a distribution per step.
+
+    TanhNormal's deterministic sample is tanh(loc) mapped to the bounds, so evaluation runs the shared
+    parameter network and a TanhModule on ``loc`` (same weights, about 3x cheaper per decision here).
+    """
+    return TensorDictSequential(
+        actor.module[0],
+        TanhModule(in_keys=["loc"], out_keys=[ACTION], spec=action_spec),
+        selected_out_keys=[ACTION],
+    )
+
+
 def q_critic(hidden_sizes: Sequence[int]) -> ValueOperator:
     """Q(s, a) from the concatenated observation and action."""
     return ValueOperator(relu_mlp(1, hidden_sizes), in_keys=[OBS, ACTION])

@@ -1,0 +1,161 @@
+"""Aggregate a Hydra multirun over seeds: ``python -m nrnh_torchrl.evaluation.aggregate <multirun dir>``.
+
+Every run folder below the directory with a ``.hydra/overrides.yaml`` is one run; runs are grouped by their
+overrides with ``seed`` removed (one group per setting of a sweep such as ``reward.terms.<term>.weight=...
+seed=1,2,3``). Per setting: mean and IQM of the final success rate over seeds, each with a percentile
+bootstrap 95 % interval over seeds, beside every seed's own success rate with its 95 % Wilson interval.
+Writes ``aggregate.md``, ``aggregate.csv`` (a row per setting) and ``aggregate_seeds.csv`` (a row per run).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.evaluation.metrics import wilson_interval
+from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
+from nrnh_torchrl.evaluation.stats import bootstrap_ci, iqm
+
+SEED_KEYS = ("seed",)
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """One finished run: its folder, its setting (overrides without the seed), seed and final evaluation."""
+
+    path: Path
+    setting: str
+    seed: int
+    eval: dict
+    frames: int
+
+
+def setting_of(overrides: Sequence[str]) -> str:
+    """The overrides that define a setting: all but ``seed=`` (also ``+seed=`` / ``++seed=``), in given order."""
+    kept = [o for o in overrides if o.split("=", 1)[0].lstrip("+~") not in SEED_KEYS]
+    return ", ".join(kept) if kept else "(no overrides)"
+
+
+def find_runs(root: Path) -> tuple[list[RunRecord], list[Path]]:
+    """Finished runs below ``root`` and the run folders that have no ``summary.json`` (yet)."""
+    runs, incomplete = [], []
+    for ov in sorted(Path(root).rglob(".hydra/overrides.yaml")):
+        run_dir = ov.parent.parent
+        summary_path = run_dir / "summary.json"
+        if not summary_path.is_file():
+            incomplete.append(run_dir)
+            continue
+        summary = json.loads(summary_path.read_text())
+        if not summary.get("eval"):
+            incomplete.append(run_dir)
+            continue
+        overrides = yaml.safe_load(ov.read_text()) or []
+        runs.append(RunRecord(run_dir, setting_of(overrides), int(summary["seed"]), summary["eval"],
+                              int(summary.get("frames", 0))))
+    return runs, incomplete
+
+
+def group_runs(runs: Sequence[RunRecord]) -> dict[str, list[RunRecord]]:
+    """Runs by setting, settings in order of first appearance, runs by seed."""
+    groups: dict[str, list[RunRecord]] = {}
+    for run in runs:
+        groups.setdefault(run.setting, []).append(run)
+    return {k: sorted(v, key=lambda r: r.seed) for k, v in groups.items()}
+
+
+def seed_row(run: RunRecord) -> dict:
+    ev = run.eval
+    n = int(ev["n"])
+    lo, hi = wilson_interval(round(ev["success_rate"] * n), n)
+    return {"setting": run.setting, "seed": run.seed, "n": n, "success_rate": ev["success_rate"], "success_lo": lo,
+            "success_hi": hi, "collision_rate": ev.get("collision_rate"), "timeout_rate": ev.get("timeout_rate"),
+            "mean_return": ev.get("mean_return"), "frames": run.frames, "run_dir": str(run.path)}
+
+
+def setting_row(setting: str, runs: Sequence[RunRecord], resamples: int = 10_000) -> dict:
+    """Mean and IQM of success over the setting's seeds with bootstrap 95 % intervals."""
+    sr = [r.eval["success_rate"] for r in runs]
+    cr = [r.eval.get("collision_rate") for r in runs]
+    mean_lo, mean_hi = bootstrap_ci(sr, resamples=resamples)
+    iqm_lo, iqm_hi = bootstrap_ci(sr, statistic=iqm, resamples=resamples)
+    return {"setting": setting, "seeds": len(runs), "episodes_per_seed": ",".join(str(r.eval["n"]) for r in runs),
+            "success_mean": sum(sr) / len(sr), "success_mean_lo": mean_lo, "success_mean_hi": mean_hi,
+            "success_iqm": iqm(sr), "success_iqm_lo": iqm_lo, "success_iqm_hi": iqm_hi,
+            "collision_mean": sum(cr) / len(cr) if None not in cr else None}
+
+
+def _write_csv(path: Path, rows: Sequence[Mapping]) -> None:
+    with open(path, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+
+
+def markdown(root: Path, settings: Sequence[Mapping], seeds: Sequence[Mapping], incomplete: Sequence[Path]) -> str:
+    lines = [f"# Aggregate of `{root}`", "",
+             "Mean and IQM of the final success rate over seeds, with percentile-bootstrap 95 % intervals over "
+             "seeds; per seed, the success rate with its 95 % Wilson interval over that run's episodes.", ""]
+    lines += md_table(
+        ["Setting", "Seeds", "SR mean", "95% bootstrap", "SR IQM", "95% bootstrap", "CR mean"],
+        [[s["setting"], s["seeds"], fmt(s["success_mean"]), ci_text((s["success_mean_lo"], s["success_mean_hi"])),
+          fmt(s["success_iqm"]), ci_text((s["success_iqm_lo"], s["success_iqm_hi"])), fmt(s["collision_mean"])]
+         for s in settings])
+    for s in settings:
+        rows = [[r["seed"], r["n"], fmt(r["success_rate"]), ci_text((r["success_lo"], r["success_hi"])),
+                 fmt(r["collision_rate"]), fmt(r["mean_return"], 2), r["frames"]]
+                for r in seeds if r["setting"] == s["setting"]]
+        rows.append(["**mean**", "", f"**{fmt(s['success_mean'])}**",
+                     "bootstrap " + ci_text((s["success_mean_lo"], s["success_mean_hi"])), "", "", ""])
+        lines += ["", f"## {s['setting']}", "",
+                  *md_table(["Seed", "n", "SR", "95% Wilson", "CR", "Mean return", "Frames"], rows)]
+    if incomplete:
+        lines += ["", "Runs without a final summary (left out): " + ", ".join(f"`{p}`" for p in incomplete)]
+    return "\n".join(lines) + "\n"
+
+
+def aggregate(root: Path, out_dir: Path | None = None, resamples: int = 10_000) -> dict[str, Path]:
+    """Write the aggregate tables of the multirun below ``root``; returns their paths."""
+    root = Path(root)
+    if not root.is_dir():
+        raise ConfigError(f"multirun dir {root} does not exist")
+    runs, incomplete = find_runs(root)
+    if not runs:
+        raise ConfigError(f"no finished runs below {root}; expected <run>/summary.json beside "
+                          "<run>/.hydra/overrides.yaml")
+    groups = group_runs(runs)
+    settings = [setting_row(k, v, resamples) for k, v in groups.items()]
+    seeds = [seed_row(r) for v in groups.values() for r in v]
+    out = Path(out_dir) if out_dir is not None else root
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"markdown": out / "aggregate.md", "csv": out / "aggregate.csv", "seeds_csv": out / "aggregate_seeds.csv"}
+    paths["markdown"].write_text(markdown(root, settings, seeds, incomplete))
+    _write_csv(paths["csv"], settings)
+    _write_csv(paths["seeds_csv"], seeds)
+    return paths
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("multirun_dir", type=Path)
+    parser.add_argument("--out", type=Path, default=None, help="output folder (default: the multirun dir)")
+    parser.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
+    args = parser.parse_args(argv)
+    try:
+        paths = aggregate(args.multirun_dir, args.out, args.resamples)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        return 2
+    print(paths["markdown"].read_text(), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,81 @@
+"""Evaluation episodes stepped on the gymnasium env directly, with the same policy module.
+
+A TorchRL rollout of one env spends most of each step in wrapper and TensorDict bookkeeping (measured
+here: about 4 ms per step against 0.6 ms for the simulator itself). Evaluation needs none of it: the
+policy sees the observation normalised by the frozen training statistics, and the episode's outcome
+comes from ``info``. Same policy, same statistics, same env: only the plumbing is skipped.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import gymnasium as gym
+import numpy as np
+import torch
+from tensordict import TensorDict
+from tensordict.nn import TensorDictModuleBase
+from torchrl.envs import ObservationNorm, TransformedEnv
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+from nrnh_torchrl.envs import OBS_KEY, gym_unwrapped, obs_normalizer
+from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
+
+
+class DirectPolicy:
+    """obs (NumPy) -> action (NumPy): affine normalisation, then the TensorDict policy on one sample."""
+
+    def __init__(self, policy: TensorDictModuleBase, loc: torch.Tensor | None, scale: torch.Tensor | None) -> None:
+        self.policy, self.loc, self.scale = policy, loc, scale
+
+    @classmethod
+    def for_env(cls, policy: TensorDictModuleBase, env: TransformedEnv) -> DirectPolicy:
+        """Use ``env``'s frozen ObservationNorm statistics (see ``make_env(frozen_norm=True)``)."""
+        norm = obs_normalizer(env)
+        if norm is None:
+            return cls(policy, None, None)
+        if not isinstance(norm, ObservationNorm):
+            norm = norm.to_observation_norm()
+        return cls(policy, norm.loc.detach().clone(), norm.scale.detach().clone())
+
+    def __call__(self, obs: np.ndarray) -> np.ndarray:
+        x = torch.as_tensor(obs, dtype=torch.float32)
+        if self.loc is not None:
+            x = (x - self.loc) / self.scale
+        return self.policy(TensorDict({OBS_KEY: x}, batch_size=[]))["action"].numpy()
+
+
+def run_direct_episodes(
+    env: gym.Env,
+    policy: DirectPolicy,
+    episodes: int,
+    seed: int,
+    term_names: Sequence[str] = (),
+) -> list[Episode]:
+    """``episodes`` deterministic episodes; the first reset takes ``seed``, later ones continue its stream."""
+    out = []
+    with set_exploration_type(ExplorationType.DETERMINISTIC), torch.no_grad():
+        obs, info = env.reset(seed=seed)
+        for i in range(episodes):
+            if i:
+                obs, info = env.reset()
+            ret, length, done = 0.0, 0, False
+            while not done:
+                obs, reward, terminated, truncated, info = env.step(policy(obs))
+                ret += float(reward)
+                length += 1
+                done = terminated or truncated
+            terms = None
+            if term_names and "episode_reward_terms" in info:
+                terms = dict(zip(term_names, np.asarray(info["episode_reward_terms"]).tolist(), strict=True))
+            outcome = outcome_of(bool(info.get("success", False)), bool(info.get("collision", False)))
+            out.append(Episode(ret=ret, length=length, outcome=outcome, terms=terms))
+    return out
+
+
+def evaluate_direct(
+    eval_env: TransformedEnv, policy: TensorDictModuleBase, episodes: int, seed: int, term_names: Sequence[str] = ()
+) -> list[Episode]:
+    """Run the episodes on the gymnasium env inside a TorchRL env made by ``make_env``."""
+    return run_direct_episodes(gym_unwrapped(eval_env), DirectPolicy.for_env(policy, eval_env), episodes, seed,
+                               term_names)

@@ -1,0 +1,128 @@
+"""Rebuild a trained agent from its checkpoint for another env: the deterministic policy that evaluation runs.
+
+A checkpoint stores the full training config, so the algorithm is rebuilt from it (networks, loss,
+optimisers) on the target env and the learner and observation statistics are loaded. The target env must
+give observations of the shape (and, for SphereNav, the feature layout) the agent was trained on.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+
+from tensordict.nn import TensorDictModuleBase
+from torchrl.envs import TransformedEnv
+
+from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.checkpoint import CKPT_DIR, CheckpointManager, load_checkpoint
+from nrnh_torchrl.envs import make_env, make_gym_env, obs_normalizer, reward_term_names
+from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.learner import Learner
+
+
+@dataclass(frozen=True)
+class LoadedCheckpoint:
+    """A checkpoint file and its contents; ``config`` is the training config stored in it."""
+
+    path: Path
+    state: dict
+
+    @property
+    def config(self) -> dict:
+        return self.state["config"]
+
+    @property
+    def frames(self) -> int:
+        return int(self.state.get("progress", {}).get("frames", 0))
+
+    @cached_property
+    def observation_layout(self) -> tuple[tuple[int, ...], tuple | None]:
+        """Observation shape and feature list of the env it was trained on (built once, briefly)."""
+        return _observation_layout(self.config["env"], self.config.get("reward"))
+
+
+def resolve_checkpoint(target: str | Path | None) -> LoadedCheckpoint:
+    """``checkpoint=``: a checkpoint file, or a run folder whose newest good checkpoint is taken."""
+    if target is None or str(target) == "":
+        raise CheckpointError("checkpoint=null: give a checkpoint file or a run folder (checkpoint=<path>)")
+    path = Path(target).expanduser()
+    if path.is_dir():
+        found = CheckpointManager(path).latest_good()
+        if found is None:
+            stages = sorted(p.parent.name for p in path.glob(f"*/{CKPT_DIR}") if CheckpointManager(p.parent).list())
+            hint = f"; its stage folders with checkpoints: {', '.join(stages)}" if stages else ""
+            raise CheckpointError(f"checkpoint={path}: no loadable checkpoint in {path / CKPT_DIR}{hint}")
+        path, state = found
+    elif not path.exists():
+        raise CheckpointError(f"checkpoint={path}: no such checkpoint file or run folder")
+    else:
+        state = load_checkpoint(path)
+    kind = state["config"]["algo"].get("kind", "offpolicy")
+    if kind != "offpolicy":
+        raise ConfigError(f"checkpoint {path} is of algo.kind={kind!r}; evaluate.py supports: offpolicy")
+    return LoadedCheckpoint(path, state)
+
+
+def _observation_layout(env_cfg: Mapping, reward_cfg: Mapping | None) -> tuple[tuple[int, ...], tuple | None]:
+    """Observation shape and (for SphereNav) feature list of an env config, from a briefly built env."""
+    env = make_gym_env(env_cfg, reward_cfg)
+    try:
+        features = getattr(getattr(env.unwrapped, "config", None), "observation", None)
+        return tuple(env.observation_space.shape), (tuple(features) if features is not None else None)
+    finally:
+        env.close()
+
+
+def check_compatible(ckpt: LoadedCheckpoint, env_cfg: Mapping) -> None:
+    """Raise CheckpointError when ``env_cfg`` observes differently from the env the checkpoint was trained on."""
+    trained_shape, trained_features = ckpt.observation_layout
+    shape, features = _observation_layout(env_cfg, ckpt.config.get("reward"))
+    name = env_cfg.get("name", env_cfg.get("id"))
+    if shape != trained_shape:
+        raise CheckpointError(f"checkpoint {ckpt.path} was trained on observations of shape {trained_shape}; "
+                              f"env {name!r} gives shape {shape}")
+    if trained_features is not None and features is not None and features != trained_features:
+        raise CheckpointError(f"checkpoint {ckpt.path} was trained on observation features {list(trained_features)}; "
+                              f"env {name!r} gives {list(features)}")
+
+
+@dataclass
+class RestoredAgent:
+    """The target env (with the checkpoint's observation statistics) and the algorithm with its weights."""
+
+    env: TransformedEnv
+    parts: AlgorithmParts
+    learner: Learner
+    term_names: list[str]
+
+    @property
+    def policy(self) -> TensorDictModuleBase:
+        """The deterministic evaluation policy (use under ExplorationType.DETERMINISTIC)."""
+        return self.parts.eval_policy
+
+
+def restore_agent(ckpt: LoadedCheckpoint, env_cfg: Mapping, seed: int, freeze_obs_norm: bool = True) -> RestoredAgent:
+    """Build ``env_cfg`` seeded with ``seed`` and the checkpoint's agent on it; frozen statistics by default."""
+    check_compatible(ckpt, env_cfg)
+    cfg, state = ckpt.config, ckpt.state
+    env = make_env(env_cfg, cfg.get("reward"), seed, cfg["obs_norm"])
+    try:
+        parts = build_algorithm(cfg["algo"], env)
+        learner = Learner(parts)
+        learner.load_state_dict(state["learner"])
+        for key, module in parts.extra_modules.items():
+            module.load_state_dict(state["extra_modules"][key])
+        norm = obs_normalizer(env)
+        if norm is not None and state.get("obs_norm") is not None:
+            norm.load_state_dict(state["obs_norm"])
+        if norm is not None and freeze_obs_norm:
+            norm.freeze()
+    except BaseException as exc:
+        env.close()
+        if isinstance(exc, RuntimeError | KeyError | ValueError) and not isinstance(exc, ConfigError | CheckpointError):
+            raise CheckpointError(f"checkpoint {ckpt.path} does not load into its own algorithm config: {exc}") from exc
+        raise
+    return RestoredAgent(env, parts, learner, reward_term_names(env))

@@ -1,0 +1,119 @@
+"""``evaluate.py``: run a generalisation suite on a checkpoint and write results, tables and figures.
+
+Output folder: ``results.json`` (every configuration with its episodes, failure counts, seeds and the suite's
+wall time), ``results.csv``, ``report.md``, ``trajectories/*.npz`` and ``plots/*.png``.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import time
+from collections.abc import Mapping
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.evaluation.config_eval import EvalTask, run_evaluation_task
+from nrnh_torchrl.evaluation.failures import FailureRules
+from nrnh_torchrl.evaluation.finetune import WarmUpTask, run_warm_up_task
+from nrnh_torchrl.evaluation.parallel import map_tasks, resolve_workers
+from nrnh_torchrl.evaluation.policy_io import check_compatible, resolve_checkpoint
+from nrnh_torchrl.evaluation.report import phases, write_report
+from nrnh_torchrl.evaluation.suites import EVAL_SEED_BASE, Suite, expand_suite
+from nrnh_torchrl.learner import set_threads
+from nrnh_torchrl.pipeline import hydra_run_dir
+from nrnh_torchrl.run_logger import make_logger
+
+log = logging.getLogger(__name__)
+WARM_UP_KEYS = ("gradient_steps", "replay_start", "fill_frames", "utd_ratio", "frames_per_batch", "update_obs_norm")
+
+
+def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path) -> list:
+    rules = FailureRules.from_cfg(cfg.get("failures"))
+    common = dict(checkpoint=checkpoint, episodes=suite.episodes, out_dir=str(out_dir), rules=rules,
+                  save_trajectories=bool(cfg.get("trajectories", True)))
+    if suite.kind == "warm_up":
+        settings = {k: suite.settings[k] for k in WARM_UP_KEYS}
+        return [WarmUpTask(entry=e, settings=settings, **common) for e in suite.entries]
+    return [EvalTask(entry=e, **common) for e in suite.entries]
+
+
+def _log_metrics(cfg: Mapping, out_dir: Path, result: Mapping) -> None:
+    logger = make_logger(cfg["logger"], out_dir, f"eval_{result['suite']}")
+    try:
+        for k, row in enumerate(result["configurations"]):
+            for phase, m in phases(row):
+                prefix = f"{result['suite']}/{row['id']}/" + (f"{phase}/" if phase else "")
+                logger.log({f"{prefix}{key}": m[key]
+                            for key in ("success_rate", "collision_rate", "timeout_rate", "mean_return")}, step=k)
+    finally:
+        logger.close()
+
+
+def run_suite(cfg: Mapping, out_dir: Path) -> dict:
+    """Evaluate every configuration of ``cfg["suite"]`` with the agent of ``cfg["checkpoint"]``."""
+    ckpt = resolve_checkpoint(cfg.get("checkpoint"))
+    suite = expand_suite(cfg["suite"], cfg["seed"], cfg.get("episodes"), cfg.get("only"), cfg.get("env_params"),
+                         checkpoint_env=ckpt.config["env"])
+    if not suite.entries:
+        raise ConfigError(f"suite {suite.name!r} has no configurations to run")
+    for entry in suite.entries:
+        check_compatible(ckpt, entry.env)
+    train_cfg = ckpt.config
+    if int(train_cfg["seed"]) + int(train_cfg["eval"]["seed_offset"]) >= EVAL_SEED_BASE:
+        log.warning("training seeds of %s reach %d: they may overlap the evaluation seeds", ckpt.path, EVAL_SEED_BASE)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tasks = _tasks(suite, cfg, str(ckpt.path.resolve()), out_dir)
+    workers = resolve_workers(cfg.get("workers", "auto"), len(tasks))
+    set_threads(1)
+    fn = run_warm_up_task if suite.kind == "warm_up" else run_evaluation_task
+    t0 = time.perf_counter()
+    rows = map_tasks(fn, tasks, workers)
+    result = {
+        "suite": suite.name, "kind": suite.kind, "checkpoint": str(ckpt.path), "checkpoint_frames": ckpt.frames,
+        "trained_env": train_cfg["env"]["name"], "algo": train_cfg["algo"]["name"], "seed": cfg["seed"],
+        "episodes": suite.episodes, "workers": workers, "wall_time_s": time.perf_counter() - t0,
+        "settings": suite.settings, "configurations": rows,
+    }
+    tmp = out_dir / "results.json.tmp"
+    tmp.write_text(json.dumps(result, indent=1) + "\n")
+    os.replace(tmp, out_dir / "results.json")
+    write_report(result, out_dir)
+    if cfg.get("plots", True):
+        from nrnh_torchrl.evaluation.plots import suite_plots  # matplotlib only when figures are wanted
+
+        recorded = cfg.get("trajectories", True)
+        suite_plots(result, out_dir, int(cfg.get("plot_episodes", 4)) if recorded else 0)
+        if recorded and int(cfg.get("gif_episodes", 0)) > 0:
+            from nrnh_torchrl.evaluation.animate import suite_gifs
+
+            suite_gifs(result, out_dir, int(cfg["gif_episodes"]))
+    if cfg.get("logger") and cfg["logger"].get("backend", "none") != "none":
+        _log_metrics(cfg, out_dir, result)
+    return result
+
+
+def console_table(result: Mapping) -> str:
+    lines = ["", f"Suite {result['suite']} ({result['episodes']} episodes per configuration, "
+             f"{result['workers']} workers, {result['wall_time_s']:.1f} s)",
+             f"{'config':<12}{'phase':<8}{'n':>5}{'SR':>7}{'95% CI':>17}{'CR':>7}{'TO':>7}{'return':>10}"]
+    for row in result["configurations"]:
+        for phase, m in phases(row):
+            lo, hi = m["success_ci"]
+            lines.append(f"{row['id']:<12}{phase:<8}{m['n']:>5}{m['success_rate']:>7.3f}{f'[{lo:.3f}, {hi:.3f}]':>17}"
+                         f"{m['collision_rate']:>7.3f}{m['timeout_rate']:>7.3f}{m['mean_return']:>10.2f}")
+    return "\n".join(lines)
+
+
+def evaluate_job(cfg: DictConfig) -> dict:
+    """The body of ``evaluate.py``: resolve the config, run the suite in Hydra's run folder, print a table."""
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    out_dir = hydra_run_dir()
+    result = run_suite(plain, out_dir)
+    print(console_table(result), flush=True)
+    print(f"results: {out_dir}", flush=True)
+    return result
