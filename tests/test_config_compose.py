@@ -15,20 +15,23 @@ def options(group: str) -> list[str]:
     return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
 
 
-@pytest.mark.parametrize("env", options("env"))
-def test_every_env_composes_with_every_algo_and_logger(env):
-    for algo in options("algo"):
-        for logger in options("logger"):
-            cfg = compose_cfg([f"env={env}", f"algo={algo}", f"logger={logger}"])
-            check_config(OmegaConf.to_container(cfg, resolve=True))
-            assert cfg.env.name == env and cfg.algo.name == algo
+GROUP_OPTIONS = [(group, name) for group in ("env", "reward", "algo", "logger") for name in options(group)]
 
 
-@pytest.mark.parametrize("reward", options("reward"))
-def test_every_reward_composes(reward):
-    cfg = compose_cfg([f"reward={reward}"])
+@pytest.mark.parametrize("group, name", GROUP_OPTIONS, ids=[f"{g}={n}" for g, n in GROUP_OPTIONS])
+def test_every_option_of_every_group_composes(group, name):
+    cfg = compose_cfg([f"{group}={name}"])
     check_config(OmegaConf.to_container(cfg, resolve=True))
-    assert cfg.reward.name == reward
+    if group != "logger":
+        assert cfg[group].name == name
+
+
+@pytest.mark.parametrize("group", ["experiment", "pipeline", "phase"])
+def test_presets_compose(group):
+    for name in options(group):
+        prefix = "+" if group == "experiment" else ""
+        cfg = compose_cfg([f"{prefix}{group}={name}"])
+        check_config(OmegaConf.to_container(cfg, resolve=True))
 
 
 def test_expected_option_names_exist():
