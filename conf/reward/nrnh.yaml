@@ -1,0 +1,7 @@
+# NRNH-AR reward, paper eq. 11: +10 target detected, -1 collision (front blocked or contact), -0.1 otherwise.
+# Mutually exclusive indicator terms (envs/car_reward.py); a weight is the magnitude of its case.
+name: nrnh
+terms:
+  target: {weight: 10.0}
+  collision: {weight: 1.0}
+  step: {weight: 0.1}

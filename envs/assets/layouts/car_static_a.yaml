@@ -1,0 +1,18 @@
+# Static arena (a) of NRNH-AR Fig. 7, where SSL, USL and DRL are trained. The figure gives no dimensions: this is
+# our 2 × 2 m block arena with the same roles (start at one corner, target behind a barrier at the opposite side).
+# Format: envs/car_layouts.py.
+name: car_static_a
+arena_size: 2.0
+wall_height: 0.30
+wall_thickness: 0.05
+block_height: 0.15
+blocks:
+  - {center: [0.95, 0.80], size: [0.90, 0.10]}
+  - {center: [0.45, 1.40], size: [0.10, 0.60]}
+  - {center: [1.45, 1.35], size: [0.10, 0.70]}
+  - {center: [1.05, 1.70], size: [0.40, 0.10]}
+start:
+  regions: [{low: [0.25, 0.25], high: [0.70, 0.50]}]
+  heading_deg: [0.0, 90.0]
+target:
+  regions: [{low: [1.60, 1.55], high: [1.85, 1.85]}]
