@@ -78,7 +78,7 @@ def make_env(
         base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
     transforms = [StepCounter(), InitTracker(), DoubleToFloat(), RewardSum()]
     if obs_norm is not None and obs_norm.get("enabled", True):
-        dim = gym_env.observation_space.shape
+        dim = base.observation_spec[OBS_KEY].shape  # also right for Dict spaces (their "observation" entry)
         if frozen_norm:
             transforms.append(ObservationNorm(loc=torch.zeros(dim), scale=torch.ones(dim), in_keys=[OBS_KEY],
                                               standard_normal=True))

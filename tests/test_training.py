@@ -84,3 +84,11 @@ def test_checkpoint_carries_everything_and_optional_replay(tiny, tmp_path):
     rb = TensorDictReplayBuffer(storage=LazyTensorStorage(5000))
     rb.load_state_dict(state["replay"])
     assert len(rb) == 200
+
+
+def test_dqn_trains_on_the_car_env_and_sac_is_refused(tiny, tmp_path):
+    car = [a for a in tiny if not a.startswith("env.params.max_steps")] + ["env=car_static_a", "reward=nrnh"]
+    summary = run(compose_cfg(car + ["algo=dqn", "train.total_frames=150", "eval.episodes=1"]), run_dir=tmp_path / "d")
+    assert summary["frames"] == 150 and summary["eval"]["n"] == 1 and summary["eval"]["mean_length"] <= 30
+    with pytest.raises(ConfigError, match="algo='sac' cannot drive a discrete action space"):
+        run(compose_cfg(car + ["algo=sac"]), run_dir=tmp_path / "s")

@@ -23,26 +23,37 @@ from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
 
 
 class DirectPolicy:
-    """obs (NumPy) -> action (NumPy): affine normalisation, then the TensorDict policy on one sample."""
+    """obs (NumPy, or a Dict space's dict) -> env action: affine normalisation, the policy, action decoding.
 
-    def __init__(self, policy: TensorDictModuleBase, loc: torch.Tensor | None, scale: torch.Tensor | None) -> None:
-        self.policy, self.loc, self.scale = policy, loc, scale
+    Discrete policies emit torchrl's one-hot (or categorical) actions; a gymnasium ``Discrete`` env wants the
+    index, so ``discrete=True`` decodes it.
+    """
+
+    def __init__(self, policy: TensorDictModuleBase, loc: torch.Tensor | None, scale: torch.Tensor | None,
+                 discrete: bool = False) -> None:
+        self.policy, self.loc, self.scale, self.discrete = policy, loc, scale, discrete
 
     @classmethod
     def for_env(cls, policy: TensorDictModuleBase, env: TransformedEnv) -> DirectPolicy:
         """Use ``env``'s frozen ObservationNorm statistics (see ``make_env(frozen_norm=True)``)."""
+        discrete = env.action_spec.domain == "discrete"
         norm = obs_normalizer(env)
         if norm is None:
-            return cls(policy, None, None)
+            return cls(policy, None, None, discrete)
         if not isinstance(norm, ObservationNorm):
             norm = norm.to_observation_norm()
-        return cls(policy, norm.loc.detach().clone(), norm.scale.detach().clone())
+        return cls(policy, norm.loc.detach().clone(), norm.scale.detach().clone(), discrete)
 
-    def __call__(self, obs: np.ndarray) -> np.ndarray:
+    def __call__(self, obs: np.ndarray | dict) -> np.ndarray | int:
+        if isinstance(obs, dict):
+            obs = obs[OBS_KEY]
         x = torch.as_tensor(obs, dtype=torch.float32)
         if self.loc is not None:
             x = (x - self.loc) / self.scale
-        return self.policy(TensorDict({OBS_KEY: x}, batch_size=[]))["action"].numpy()
+        action = self.policy(TensorDict({OBS_KEY: x}, batch_size=[]))["action"]
+        if self.discrete:
+            return int(action.argmax()) if action.ndim and action.shape[-1] > 1 else int(action)
+        return action.numpy()
 
 
 def run_direct_episodes(
