@@ -5,23 +5,16 @@ Suites (``conf/suite``): zero_shot (thesis Table 7), warm_up (§3.5.2), stress_s
 
 from __future__ import annotations
 
-import sys
-
 import hydra
 from omegaconf import DictConfig
-
-from nrnh_torchrl.errors import CheckpointError, ConfigError
 
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="evaluate")
 def main(cfg: DictConfig) -> None:
+    from nrnh_torchrl.cli import run_or_exit
     from nrnh_torchrl.evaluation.suite_run import evaluate_job
 
-    try:
-        evaluate_job(cfg)
-    except (ConfigError, CheckpointError) as exc:
-        print(f"error: {exc}", file=sys.stderr, flush=True)
-        sys.exit(2)
+    run_or_exit(evaluate_job, cfg)
 
 
 if __name__ == "__main__":

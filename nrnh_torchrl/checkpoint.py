@@ -9,6 +9,7 @@ from __future__ import annotations
 import logging
 import os
 import re
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -99,3 +100,13 @@ def resolve_resume(target: str | os.PathLike) -> tuple[Path, Path, dict]:
     state = load_checkpoint(target)
     run_dir = target.parent.parent if target.parent.name == CKPT_DIR else target.parent
     return run_dir, target, state
+
+
+def restore_or_raise(load: Callable[[dict], None], resume: dict | None) -> None:
+    """Load ``resume['state']`` with ``load``; a state that does not fit the built objects names its file."""
+    if resume is None:
+        return
+    try:
+        load(resume["state"])
+    except (RuntimeError, KeyError, ValueError, TypeError) as exc:
+        raise CheckpointError(f"checkpoint {resume['path']} does not match this config: {exc}") from exc

@@ -11,8 +11,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.checkpoint import restore_or_raise
 from nrnh_torchrl.envs import make_env, reward_term_names
-from nrnh_torchrl.errors import CheckpointError
 from nrnh_torchrl.offpolicy import OffPolicyPhase
 from nrnh_torchrl.registry import Registry
 from nrnh_torchrl.run_logger import make_logger
@@ -39,11 +39,7 @@ def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
         parts = build_algorithm(plain["algo"], train_env)
         logger = make_logger(plain["logger"], run_dir, exp_name(plain))
         phase = OffPolicyPhase(plain, run_dir, train_env, eval_env, parts, logger, reward_term_names(train_env))
-        if resume is not None:
-            try:
-                phase.load_state_dict(resume["state"])
-            except (RuntimeError, KeyError, ValueError) as exc:
-                raise CheckpointError(f"checkpoint {resume['path']} does not match this config: {exc}") from exc
+        restore_or_raise(phase.load_state_dict, resume)
         result = phase.run()
         return {
             "frames": phase.progress.frames,

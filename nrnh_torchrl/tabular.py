@@ -14,9 +14,9 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from nrnh_torchrl.checkpoint import CheckpointManager
+from nrnh_torchrl.checkpoint import CheckpointManager, restore_or_raise
 from nrnh_torchrl.envs import make_gym_env
-from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
 from nrnh_torchrl.run_logger import MetricLogger, make_logger
 from nrnh_torchrl.runners import RUNNERS, exp_name
@@ -222,11 +222,7 @@ def run_tabular(plain: dict, run_dir: Path, resume: dict | None) -> dict:
     job = None
     try:
         job = TabularRun(plain, run_dir, logger)
-        if resume is not None:
-            try:
-                job.load_state_dict(resume["state"])
-            except (KeyError, ValueError, TypeError) as exc:
-                raise CheckpointError(f"checkpoint {resume['path']} does not match this config: {exc}") from exc
+        restore_or_raise(job.load_state_dict, resume)
         final = job.run()
         log.info("tabular %s: %d episodes, %d frames, %d Q rows", plain["algo"]["name"], job.episodes, job.frames,
                  len(job.agent.q))
