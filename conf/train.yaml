@@ -1,7 +1,8 @@
 # Entry config of train.py. Every choice a researcher sweeps is a config group; see README "Configuration".
 defaults:
   - env: spherenav_final
-  - reward: spherenav_final
+  # each env's own reward (conf/reward/for_env/<env>.yaml); `reward=<name>` picks another
+  - reward: for_env/${env}
   - algo: sac
   - logger: wandb
   - _self_

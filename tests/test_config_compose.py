@@ -81,3 +81,18 @@ def test_train_py_prints_one_line_error_and_exits_2(tmp_path: Path):
     assert proc.stderr.strip().splitlines()[-1] == (
         "error: train.total_frames=-1 is invalid; expected an integer >= 1"
     )
+
+
+@pytest.mark.parametrize("env", options("env"))
+def test_each_env_brings_its_intended_reward_unless_one_is_chosen(env):
+    cfg = compose_cfg([f"env={env}"])
+    intended = cfg.env.get("intended_reward")
+    if intended is not None:
+        assert cfg.reward.name == intended
+    chosen = compose_cfg([f"env={env}", "reward=spherenav_final", "reward.terms.safety.weight=0"])
+    assert chosen.reward.name == "spherenav_final" and chosen.reward.terms.safety.weight == 0
+
+
+def test_term_override_applies_to_the_env_default_reward():
+    cfg = compose_cfg(["env=spherenav_stage1", "reward.terms.safety.weight=0"])
+    assert cfg.reward.name == "spherenav_curriculum" and cfg.reward.terms.safety.weight == 0

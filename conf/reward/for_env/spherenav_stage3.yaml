@@ -1,0 +1,4 @@
+# The reward env=spherenav_stage3 was designed with; `reward=<name>` picks another.
+defaults:
+  - /reward/spherenav_curriculum@_here_
+  - _self_

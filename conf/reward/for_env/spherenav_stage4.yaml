@@ -1,0 +1,4 @@
+# The reward env=spherenav_stage4 was designed with; `reward=<name>` picks another.
+defaults:
+  - /reward/spherenav_curriculum@_here_
+  - _self_
