@@ -13,14 +13,14 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
-from tensordict import TensorDictBase
 from tensordict.nn import TensorDictModuleBase
 from torchrl.envs import EnvBase
 
 from nrnh_torchrl.envs import gym_unwrapped
+from nrnh_torchrl.evaluation.direct import DirectPolicy
 from nrnh_torchrl.evaluation.failures import path_length
-from nrnh_torchrl.evaluation.metrics import Episode
-from nrnh_torchrl.evaluation.rollout import MAX_EVAL_STEPS, episode_from_rollout
+from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
+from nrnh_torchrl.evaluation.rollout import MAX_EVAL_STEPS
 
 
 @dataclass(frozen=True)
@@ -65,29 +65,38 @@ def _scene(env: EnvBase) -> dict:
     }
 
 
-def _column(td: TensorDictBase, key: str, width: int) -> np.ndarray:
-    """A reset value followed by every step's value of an info key (zeros when the env does not report it)."""
-    if key not in td.keys():
-        return np.zeros((td.shape[0] + 1, width)[: 1 if width == 1 else 2], dtype=np.float32)
-    first = td[key][:1]
-    return np.concatenate([first.numpy(), td["next", key].numpy()]).astype(np.float32)
-
-
 def play_recorded(
     env: EnvBase, policy: TensorDictModuleBase, term_names: Sequence[str] = ()
 ) -> tuple[Episode, Trajectory]:
-    """One episode (reset included) with its trajectory; use inside ``rollout.map_episodes``."""
-    td0 = env.reset()
+    """One episode (reset included) with its trajectory; use inside ``rollout.map_episodes``.
+
+    Steps the gymnasium env directly (``evaluation.direct``): same policy, same frozen statistics, same env
+    stream as a TorchRL rollout, without its per-step wrapper cost.
+    """
+    act = DirectPolicy.for_env(policy, env)
+    g = gym_unwrapped(env)
+    obs, info = g.reset()
     scene = _scene(env)
-    cylinders = [_cylinder_centres(env)]
-    td = env.rollout(MAX_EVAL_STEPS, policy=policy, break_when_any_done=True, auto_cast_to_device=False,
-                     auto_reset=False, tensordict=td0,
-                     callback=lambda e, _td: cylinders.append(_cylinder_centres(e)))
-    cylinders.append(_cylinder_centres(env))  # the callback skips the last step
-    hit = int(td[-1]["next"].get("hit")) if "hit" in td["next"].keys() else 0
-    traj = Trajectory(positions=_column(td, "position", 2), goal_distance=_column(td, "goal_distance", 1), hit=hit,
+    positions, distances, cylinders = [info.get("position", (0.0, 0.0))], [info.get("goal_distance", 0.0)], []
+    cylinders.append(_cylinder_centres(env))
+    ret, length, done = 0.0, 0, False
+    while not done and length < MAX_EVAL_STEPS:
+        obs, reward, terminated, truncated, info = g.step(act(obs))
+        ret += float(reward)
+        length += 1
+        done = terminated or truncated
+        positions.append(info.get("position", (0.0, 0.0)))
+        distances.append(info.get("goal_distance", 0.0))
+        cylinders.append(_cylinder_centres(env))
+    terms = None
+    if term_names and "episode_reward_terms" in info:
+        terms = dict(zip(term_names, np.asarray(info["episode_reward_terms"]).tolist(), strict=True))
+    episode = Episode(ret=ret, length=length, terms=terms,
+                      outcome=outcome_of(bool(info.get("success", False)), bool(info.get("collision", False))))
+    traj = Trajectory(positions=np.asarray(positions, dtype=np.float32).reshape(-1, 2),
+                      goal_distance=np.asarray(distances, dtype=np.float32).reshape(-1), hit=int(info.get("hit", 0)),
                       cylinders=np.stack(cylinders), **scene)
-    return episode_from_rollout(td, term_names), traj
+    return episode, traj
 
 
 def save_trajectories(path: Path, trajectories: Sequence[Trajectory]) -> Path:
