@@ -115,3 +115,26 @@ def test_only_and_env_params_and_bad_values():
         suite("zero_shot", "suite.kind=bogus")
     with pytest.raises(ConfigError, match="suite.replay_start='full' is invalid; allowed: empty, filled"):
         suite("warm_up", "suite.replay_start=full")
+
+
+def test_unseen_scenes_of_table_13_build_valid_envs():
+    import gymnasium as gym
+
+    import envs  # noqa: F401
+
+    s = suite("unseen")
+    assert [e.id for e in s.entries] == ["UA", "UB", "UC", "UD"]
+    base = {e.id: e.env["params"] for e in s.entries}
+    assert base["UA"]["n_static"] == 4 and base["UB"]["arena_size"] == 15.0 and base["UC"]["n_dynamic"] == 2
+    assert base["UD"]["layout_seed"] != base["UA"]["layout_seed"]
+    layouts = {}
+    for e in s.entries:
+        env = gym.make(e.env["id"], **e.env["params"]).unwrapped
+        env.reset(seed=1)
+        layouts[e.id] = [tuple(b.center) for b in env.layout.boxes]
+        env.close()
+    trained = gym.make("SphereNav-v0", preset="controlled_static").unwrapped
+    trained.reset(seed=1)
+    assert len(layouts["UA"]) == 4 and len(layouts["UC"]) == 0 and len(layouts["UD"]) == 2
+    assert layouts["UD"] != [tuple(b.center) for b in trained.layout.boxes]  # UD: the boxes moved
+    trained.close()
