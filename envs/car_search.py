@@ -44,6 +44,7 @@ from envs.sim.arena import FLOOR_RGBA, ObstaclePool, create_floor, create_walls
 from envs.sim.car_kinematics import advance, substeps, wrap_angle
 from envs.sim.client import PhysicsClient
 from envs.sim.pan_camera import PanCamera
+from envs.sim.sim_env import SimEnvMixin
 from envs.sim.target_cube import create_target_cube
 from envs.sim.ultrasonic import Ultrasonic
 
@@ -83,7 +84,7 @@ def _car_body(client: int, size: tuple[float, float, float], head_offset: float,
     )
 
 
-class CarSearchEnv(gym.Env):
+class CarSearchEnv(SimEnvMixin, gym.Env):
     """Macro-action target search with an ultrasonic sensor and a three-view servo camera."""
 
     metadata = {"render_modes": ["rgb_array", "views"], "render_fps": 1}
@@ -146,15 +147,6 @@ class CarSearchEnv(gym.Env):
         self._sense_state: dict[str, Any] = {}
 
     # ----------------------------------------------------------------- public API
-    @property
-    def reward_term_names(self) -> tuple[str, ...]:
-        """Order of ``info['reward_terms']`` and ``info['episode_reward_terms']``."""
-        return self._reward.names
-
-    @property
-    def physics_client_id(self) -> int:
-        return self._sim.id
-
     @property
     def target_body(self) -> int:
         return self._target

@@ -19,6 +19,7 @@ from envs.sim.arena import IDENTITY, ObstaclePool, create_floor, create_marker, 
 from envs.sim.client import TIMESTEP, PhysicsClient
 from envs.sim.lidar import PlanarLidar
 from envs.sim.sampling import Layout, LayoutSpec, Region, sample_layout, sample_start
+from envs.sim.sim_env import SimEnvMixin
 from envs.sphere_nav_presets import SphereNavConfig, resolve_config, reward_terms
 
 # info["hit"]: what ended the episode by collision (0 when nothing did).
@@ -31,7 +32,7 @@ SIZE_RESOLUTION = 0.01
 RENDER_SIZE = 320
 
 
-class SphereNavEnv(gym.Env):
+class SphereNavEnv(SimEnvMixin, gym.Env):
     """Continuous 2-D force control of a sphere; observation = the configured features, concatenated."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
@@ -106,16 +107,6 @@ class SphereNavEnv(gym.Env):
         self._camera = None
 
     # ----------------------------------------------------------------- public API
-    @property
-    def reward_term_names(self) -> tuple[str, ...]:
-        """Order of ``info['reward_terms']`` and ``info['episode_reward_terms']``."""
-        return self._reward.names
-
-    @property
-    def physics_client_id(self) -> int:
-        """The env's PyBullet client (for benchmarks and debugging; the env owns it)."""
-        return self._sim.id
-
     @property
     def robot_body(self) -> int:
         return self._robot
