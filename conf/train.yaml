@@ -1,18 +1,22 @@
 # Entry config of train.py. Every choice a researcher sweeps is a config group; see README "Configuration".
 defaults:
-  - env: spherenav_final
-  # each env's own reward (conf/reward/for_env/<env>.yaml); `reward=<name>` picks another
+  # the NRNH-AR car arena (a); `env=spherenav_stage1`, `env=ur3_reach`, ... select the other works' envs
+  - env: car_static_a
+  # each env's own reward and algorithm (conf/{reward,algo}/for_env/<env>.yaml); `reward=` / `algo=` pick others
   - reward: for_env/${env}
-  - algo: sac
+  - algo: for_env/${env}
   - logger: wandb
   - _self_
-  # a learning phase or job preset (`phase=perception`, ...): global-package configs that come after this file
+  # multi-phase pipelines: trifold (NRNH-AR SSL -> USL -> DRL, used by the car envs) or `pipeline=curriculum`
+  - pipeline: trifold
+  # one learning phase or job preset (`phase=usl`, `phase=perception`, ...); comes last so it can narrow the pipeline
   - optional phase: null
-  # multi-phase pipelines (`pipeline=curriculum`, ...)
-  - optional pipeline: null
 
-# train = one run; experiment presets may select another registered job (nrnh_torchrl/jobs.py)
-job: train
+# auto: the tri-fold pipeline on the car envs, one training run (`train`) on the others; presets select their own
+# job (nrnh_torchrl/jobs.py)
+job: auto
+# tri-fold: weights to start from (a phase checkpoint or a run dir); phase=usl / drl find the newest one if null
+init_from: null
 seed: 1
 # Continue an interrupted run: a run folder (its newest good checkpoint is used) or a checkpoint file.
 resume: null

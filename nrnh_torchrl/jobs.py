@@ -23,8 +23,16 @@ def train_job(cfg: DictConfig) -> dict:
     return run(cfg)
 
 
+def job_name(cfg: DictConfig) -> str:
+    """``job``, with ``auto`` meaning the tri-fold pipeline on the car envs and one training run elsewhere."""
+    job = cfg.get("job", "train")
+    if job == "auto":
+        return "trifold" if cfg.env.get("family") == "car" else "train"
+    return job
+
+
 def run_job(cfg: DictConfig) -> object:
-    return JOBS.get(cfg.get("job", "train"))(cfg)
+    return JOBS.get(job_name(cfg))(cfg)
 
 
 from nrnh_torchrl.experiments import ur3_table3  # noqa: E402,F401  (registers the "ur3_table3" job)  isort:skip
@@ -37,3 +45,4 @@ def _register_jobs() -> None:
 
 _register_jobs()
 from nrnh_torchrl import perception_job  # noqa: E402,F401  (registers the "perception" job)  isort:skip
+from nrnh_torchrl import trifold  # noqa: E402,F401  (registers the "trifold" job)  isort:skip

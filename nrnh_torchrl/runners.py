@@ -57,4 +57,13 @@ def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
                 env.close()
 
 
+@RUNNERS.register("trifold")
+def run_trifold_only(plain: dict, run_dir: Path, resume: dict | None) -> dict:
+    """algo=nrnh is the tri-fold pipeline's DRL phase; a plain training run cannot drive it."""
+    from nrnh_torchrl.errors import ConfigError
+
+    raise ConfigError(f"algo={plain['algo']['name']!r} runs only in the tri-fold pipeline on the car envs "
+                      f"(env=car_static_a ...); with env={plain['env']['name']!r} pick algo=sac, td3, ddpg, dqn, ...")
+
+
 from nrnh_torchrl import tabular  # noqa: E402,F401  (registers the "tabular" runner)  isort:skip

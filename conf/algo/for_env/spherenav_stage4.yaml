@@ -1,0 +1,4 @@
+# The algorithm env=spherenav_stage4 runs with when no `algo=` is given.
+defaults:
+  - /algo/sac@_here_
+  - _self_

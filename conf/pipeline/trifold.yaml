@@ -1,0 +1,67 @@
+# @package _global_
+# NRNH-AR tri-fold learning (paper §2.3-2.5, Fig. 1): SSL -> USL -> DRL on one set of networks, with CNN2 in the
+# loop. The default of `python train.py` on the car envs. Phase order is `pipeline.phases` (any order, e.g.
+# [usl, ssl, drl]); the DRL phase's algorithm is `algo=` (nrnh = eq. 12; td3 / ddpg / sac = TD3-m / DDPG-m / SAC-m;
+# `pipeline.phases=[drl]` with any algo, dqn included, is that algorithm alone). Settings of one phase live under
+# pipeline.<phase>; its loss is nrnh_torchrl/losses/<phase>.py, its stop rule nrnh_torchrl/learning_level.py.
+defaults:
+  - /perception: quick
+
+pipeline:
+  name: trifold
+  phases: [ssl, usl, drl]
+  # weights to start from: a phase checkpoint (<run dir>/phases/<n>_<phase>.pt) or a run dir (its newest one)
+  init_from: ${init_from}
+  # true: refuse to start without init_from or an earlier run's checkpoint of the previous phase (phase=usl / drl)
+  require_init: false
+  # one experience buffer for all phases (the paper's "experience buffer memory", 10 000)
+  buffer_size: 10000
+  perception:
+    # CNN2 turns the three views into the collision case the networks see; false = the simulator's ground truth
+    cnn2_in_loop: true
+    # a folder holding cnn2.pt (e.g. <perception run>/perception); null = train with `perception:` settings, once,
+    # into cache_dir (reused by later runs with the same env, seed and settings)
+    models_dir: null
+    cache_dir: outputs/perception_cache
+  # the car's macro actions, in the order the continuous action's bins map to them (env.params.actions)
+  actions: ${env.params.actions}
+  ssl:
+    loss: ssl
+    lr: 1.0e-3
+    tau: 0.1
+    batch_size: 1
+    actor_every: 2
+    # updates start once the buffer holds this many experiences
+    warmup: 1
+    # the real action a_r: drawn at random from these for each collision case C_c (0 = nothing ahead)
+    safe_actions:
+      "0": [forward]
+      "1": [left, right]
+      "2": [left]
+      "3": [right]
+      "4": [back]
+    actions: ${pipeline.actions}
+    level: {rule: step, step: 0.1, top: 1.0, T: 10, agreement: quality, tolerance: 0.05, stop: true}
+    budget: {steps: 400, episodes: null}
+  usl:
+    loss: usl
+    lr: 1.0e-3
+    gamma: 0.9
+    tau: 0.1
+    batch_size: 1
+    actor_every: 2
+    warmup: 1
+    exploration_sigma: 0.2
+    # Q_p = pi(C_c, a_p) as eq. 5 writes it, or the action taken
+    critic_action: predicted
+    mask_terminal: true
+    # the real actor starts from random weights (paper) or as a copy of the predicted one
+    real_actor_init: random
+    level: {rule: loss, cap: 0.999, top: 0.99, T: 10, stop: true}
+    budget: {steps: 1000, episodes: null}
+  drl:
+    loss: drl
+    warmup: 1
+    # A = 1 - L_critic is recorded (Table 4), but DRL trains its whole episode budget (Table 6: 210 episodes)
+    level: {rule: loss, cap: 0.999, top: 0.99, T: 10, stop: false}
+    budget: {steps: null, episodes: 60}
