@@ -46,3 +46,4 @@ def _register_jobs() -> None:
 _register_jobs()
 from nrnh_torchrl import perception_job  # noqa: E402,F401  (registers the "perception" job)  isort:skip
 from nrnh_torchrl import trifold  # noqa: E402,F401  (registers the "trifold" job)  isort:skip
+from nrnh_torchrl.experiments import nrnh_table6  # noqa: E402,F401  (registers "nrnh_table6")  isort:skip

@@ -97,7 +97,8 @@ class LearningLevel:
 def level_for(settings: Mapping) -> LearningLevel:
     """A LearningLevel from a phase's ``level`` config block."""
     allowed = {"rule", "step", "cap", "top", "T"}
-    unknown = set(settings) - allowed - {"agreement", "tolerance", "stop"}
+    phase_keys = {"agreement", "tolerance", "stop"}  # read by the phase loop
+    unknown = set(settings) - allowed - phase_keys
     if unknown:
-        raise ValueError(f"level keys {sorted(unknown)} are not known; allowed: {sorted(allowed | {'agreement', 'tolerance', 'stop'})}")
+        raise ValueError(f"level keys {sorted(unknown)} are not known; allowed: {sorted(allowed | phase_keys)}")
     return LearningLevel(**{k: settings[k] for k in allowed if k in settings})

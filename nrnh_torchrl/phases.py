@@ -82,7 +82,8 @@ def _explorer(nets: TwinNets, env: EnvBase, sigma: float) -> torch.nn.Module:
 
 def phase_parts(name: str, spec: Mapping, nets: TwinNets, algo: Mapping, env: EnvBase, case_key: str,
                 pretrained: bool) -> AlgorithmParts:
-    """The loss, acting policy and optimisers of one phase (``spec`` = ``pipeline.<name>``)."""
+    """The loss, acting policy and optimisers of one phase (``spec`` = ``pipeline.<name>`` plus the env's
+    ``actions``, whose order the continuous action's bins follow)."""
     loss_kind = spec["loss"]
     if loss_kind == "ssl":
         loss = SSLLoss(nets.actor, nets.critic, nets.real_critic, tau=spec["tau"], n_actions=len(spec["actions"]))
@@ -149,7 +150,8 @@ def run_phase(name: str, spec: Mapping, env: EnvBase, parts: AlgorithmParts, lev
             result.updates += 1
             result.last_losses = losses
             if level.rule == "step":
-                level.update(agree=agreement(losses, lvl.get("agreement", "quality"), float(lvl.get("tolerance", 0.05))))
+                test, tolerance = lvl.get("agreement", "quality"), float(lvl.get("tolerance", 0.05))
+                level.update(agree=agreement(losses, test, tolerance))
             else:
                 level.update(critic_loss=_critic_loss(losses))
             if level.held and result.converged_at_step is None:

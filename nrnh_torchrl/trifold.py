@@ -52,7 +52,8 @@ def _validate(plain: Mapping) -> list[str]:
                           f"{', '.join(CANONICAL)}" + (f" ({bad} have no pipeline.<phase> settings)" if bad else ""))
     for p in phases:
         if pipe[p].get("loss") not in PHASE_LOSSES:
-            raise ConfigError(f"pipeline.{p}.loss={pipe[p].get('loss')!r} is invalid; allowed: {', '.join(PHASE_LOSSES)}")
+            raise ConfigError(f"pipeline.{p}.loss={pipe[p].get('loss')!r} is invalid; "
+                              f"allowed: {', '.join(PHASE_LOSSES)}")
     pretraining = [p for p in phases if pipe[p]["loss"] != "drl"]
     if algo.get("action_space") == "discrete" and pretraining:
         raise ConfigError(f"algo={algo['name']!r} cannot use the SSL/USL networks (one Q network over discrete "
@@ -117,7 +118,7 @@ def _phase_batch(spec: Mapping, algo: Mapping) -> int:
     return int(spec["batch_size"]) if spec["loss"] != "drl" else int(algo["batch_size"])
 
 
-def _start(cfg: DictConfig) -> tuple[dict, Path, list[Path]]:
+def _start(cfg: DictConfig, run_dir: Path | None) -> tuple[dict, Path, list[Path]]:
     """Plain config, run dir and the phase checkpoints already written (when resuming)."""
     from nrnh_torchrl.pipeline import hydra_run_dir
 
@@ -131,7 +132,7 @@ def _start(cfg: DictConfig) -> tuple[dict, Path, list[Path]]:
         plain = json.loads(config.read_text())
         plain["resume"] = str(cfg.resume)
         return plain, run_dir, sorted((run_dir / PHASE_DIR).glob("*.pt"))
-    run_dir = hydra_run_dir()
+    run_dir = Path(run_dir) if run_dir is not None else hydra_run_dir()
     plain = OmegaConf.to_container(cfg, resolve=True)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / CONFIG_FILE).write_text(json.dumps(plain, indent=1))
@@ -139,11 +140,13 @@ def _start(cfg: DictConfig) -> tuple[dict, Path, list[Path]]:
 
 
 @JOBS.register("trifold")
-def trifold_job(cfg: DictConfig) -> dict:
-    plain, run_dir, done = _start(cfg)
+def trifold_job(cfg: DictConfig, run_dir: Path | None = None) -> dict:
+    """Run (or resume) the phases of ``cfg.pipeline``; returns the summary also written to ``summary.json``."""
+    plain, run_dir, done = _start(cfg, run_dir)
     check_config(plain)
     phases = _validate(plain)
-    pipe, algo, seed = plain["pipeline"], plain["algo"], int(plain["seed"])
+    algo, seed = plain["algo"], int(plain["seed"])
+    init = _init_weights(plain["pipeline"], phases) if not done else plain.get("init_path")
     set_threads(plain["threads"])
     seed_everything(seed)
     t0 = time.perf_counter()
@@ -154,7 +157,7 @@ def trifold_job(cfg: DictConfig) -> dict:
     eval_env = make_car_env(env_cfg, plain.get("reward"), eval_seed, cnn2)
     logger = make_logger(plain["logger"], run_dir, f"{plain['env']['name']}_trifold_{algo['name']}_s{seed}")
     try:
-        return _run_phases(plain, run_dir, done, phases, train_env, eval_env, cnn2, logger, t0)
+        return _run_phases(plain, run_dir, done, phases, init, train_env, eval_env, cnn2, logger, t0)
     finally:
         logger.close()
         for env in (train_env, eval_env):
@@ -162,14 +165,16 @@ def trifold_job(cfg: DictConfig) -> dict:
                 env.close()
 
 
-def _run_phases(plain: dict, run_dir: Path, done: list[Path], phases: list[str], train_env: object,
+def _run_phases(plain: dict, run_dir: Path, done: list[Path], phases: list[str], init: Path | None, train_env: object,
                 eval_env: object, cnn2: Path | None, logger: object, t0: float) -> dict:
     pipe, algo, seed = plain["pipeline"], plain["algo"], int(plain["seed"])
     continuous = algo.get("action_space", "continuous") != "discrete"
     nets = build_twin_nets(train_env.action_spec, algo["hidden_sizes"], train_env.fake_tensordict()) \
         if continuous else None
     replay = _replay(pipe["buffer_size"])
-    init = _init_weights(pipe, phases) if not done else None
+    if not done:
+        plain["init_path"] = None if init is None else str(init)
+        (run_dir / CONFIG_FILE).write_text(json.dumps(plain, indent=1))
     if init is not None and nets is not None:
         _load_nets(nets, init)
     pretrained = init is not None
@@ -190,7 +195,7 @@ def _run_phases(plain: dict, run_dir: Path, done: list[Path], phases: list[str],
 
     parts = None
     for i, name in enumerate(phases[len(done):], start=len(done)):
-        spec = pipe[name]
+        spec = {**pipe[name], "actions": list(plain["env"]["params"]["actions"])}
         parts = phase_parts(name, spec, nets, algo, train_env, case_key(cnn2), pretrained)
         level = level_for(spec["level"])
         log.info("phase %d: %s (%s)", i + 1, name, spec["loss"] if spec["loss"] != "drl" else algo["name"])
@@ -215,6 +220,7 @@ def _run_phases(plain: dict, run_dir: Path, done: list[Path], phases: list[str],
     summary = {
         "env": plain["env"]["name"], "algo": algo["name"], "reward": (plain.get("reward") or {}).get("name"),
         "seed": seed, "pipeline": "trifold", "phases": [r["name"] for r in results],
+        "init_from": None if init is None else str(init),
         "perception": {"cnn2_in_loop": cnn2 is not None, "cnn2": None if cnn2 is None else str(cnn2)},
         "frames": steps_so_far, "episodes": sum(r["episodes"] for r in results),
         "updates": sum(r["updates"] for r in results), "eval": final,

@@ -57,6 +57,7 @@ def reaction_delay_ms(env: EnvBase, policy: TensorDictModuleBase, seed: int, dec
     no blocked state turned up within ``max_steps`` steps.
     """
     steps = _perception(env)
+    raw = env.base_env.observation_spec["observation"].shape[-1]  # the env's vector, before CNN2's case is added
     env.set_seed(seed)
     td = env.reset()
     with set_exploration_type(ExplorationType.DETERMINISTIC):
@@ -69,6 +70,8 @@ def reaction_delay_ms(env: EnvBase, policy: TensorDictModuleBase, seed: int, dec
         times = []
         for _ in range(decisions):
             x = td.clone()
+            if steps:
+                x["observation"] = x["observation"][..., :raw]
             t0 = time.perf_counter()
             for t in steps:
                 x = t._call(x)

@@ -1,5 +1,5 @@
 # NRNH-AR's own DRL phase (paper §2.5 eq. 12, hyper-parameters of §3.1): twin actors and critics, Adam lr 1e-3,
-# gamma 0.9, tau 0.1, policy update every 2 iterations, batch 1, replay 10 000; networks 250 -> 200 -> 1 (§2.3).
+# gamma 0.9, tau 0.1, policy update every 2 iterations, replay 10 000; networks 250 -> 200 -> 1 (§2.3).
 # Runs only inside the tri-fold pipeline (car envs); `algo=td3` / `ddpg` / `sac` there give TD3-m / DDPG-m / SAC-m.
 name: nrnh
 kind: trifold
@@ -7,7 +7,9 @@ action_space: continuous
 gamma: 0.9
 tau: 0.1
 lr: 1.0e-3
-batch_size: 1
+# the paper's N = 1; with 1 the DRL phase found the target in 0 of 150 training episodes on car_static_a (seed 1,
+# ground-truth case), with 32 in 12 of 150 and 10 % at evaluation, so the default is 32 (pipeline.ssl/usl keep 1)
+batch_size: 32
 buffer_size: 10000
 hidden_sizes: [250, 200]
 policy_delay: 2

@@ -23,8 +23,6 @@ pipeline:
     # into cache_dir (reused by later runs with the same env, seed and settings)
     models_dir: null
     cache_dir: outputs/perception_cache
-  # the car's macro actions, in the order the continuous action's bins map to them (env.params.actions)
-  actions: ${env.params.actions}
   ssl:
     loss: ssl
     lr: 1.0e-3
@@ -40,7 +38,6 @@ pipeline:
       "2": [left]
       "3": [right]
       "4": [back]
-    actions: ${pipeline.actions}
     level: {rule: step, step: 0.1, top: 1.0, T: 10, agreement: quality, tolerance: 0.05, stop: true}
     budget: {steps: 400, episodes: null}
   usl:

@@ -8,9 +8,9 @@ real actor). They are therefore ordinary sub-modules here, updated only by :meth
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Iterator
 
 import torch
 from tensordict import TensorDict, TensorDictBase
