@@ -1,0 +1,180 @@
+"""The NRNH-AR car's on-robot decision path: three camera views → CNN2 → collision case → actor → action.
+
+When the front ultrasonic sensor fires, the camera takes three views [left, front, right]; :class:`CarDecision`
+places them side by side (``vision.concat_views``: O_co, area-resized to CNN2's input), runs CNN2, turns its
+four classes into the 5-entry collision-case vector (entry 0 = free ahead, so 0 here; one-hot of the argmax or the
+softmax probabilities, as ``transforms.CollisionCaseEncoder``) and feeds ``[ultrasonic distance, vector]`` to the
+actor. With a free front no views are taken; the actor alone runs on ``[distance, 1, 0, 0, 0, 0]``. The actor's
+value in [-1, 1] is cut into 4 equal bins → forward / left / right / back (``envs.car_actions``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+from nrnh_torchrl.errors import CheckpointError
+from nrnh_torchrl.export.formats import Graph
+from nrnh_torchrl.models.cnn import load_model
+from nrnh_torchrl.transforms import N_CASES, VECTOR_MODES
+from nrnh_torchrl.vision import concat_views, single_views
+
+ACTOR_INPUTS = 1 + N_CASES  # [ultrasonic distance (m), collision-case vector]
+ACTOR_HIDDEN = (250, 200)
+RANDOM_ACTOR = "random (no actor given)"
+
+
+def car_actor(hidden: Sequence[int] = ACTOR_HIDDEN, n_in: int = ACTOR_INPUTS, seed: int | None = None) -> nn.Sequential:
+    """The paper's actor layout: ReLU MLP ``n_in → 250 → 200 → 1`` with tanh, randomly initialised."""
+    if seed is not None:
+        torch.manual_seed(seed)
+    sizes = [n_in, *hidden, 1]
+    layers: list[nn.Module] = []
+    for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:])):
+        layers += [nn.Linear(a, b), nn.ReLU() if i < len(sizes) - 2 else nn.Tanh()]
+    return nn.Sequential(*layers).eval()
+
+
+def mlp_from_state_dict(state: dict) -> nn.Sequential:
+    """A ReLU MLP with tanh output from a state dict's Linear weights and biases in order (sizes from shapes)."""
+    weights = [(k, v) for k, v in state.items() if k.endswith("weight") and getattr(v, "dim", lambda: 0)() == 2]
+    if not weights:
+        raise ValueError("actor state dict holds no 2-D weight tensors; expected the Linear layers of an MLP")
+    layers: list[nn.Module] = []
+    for i, (key, w) in enumerate(weights):
+        if i and w.shape[1] != weights[i - 1][1].shape[0]:
+            raise ValueError(f"actor state dict: {key} takes {w.shape[1]} inputs but the layer before gives "
+                             f"{weights[i - 1][1].shape[0]}; expected a chain of Linear layers")
+        bias = state.get(key[: -len("weight")] + "bias")
+        linear = nn.Linear(w.shape[1], w.shape[0], bias=bias is not None)
+        with torch.no_grad():
+            linear.weight.copy_(w)
+            if bias is not None:
+                linear.bias.copy_(bias)
+        layers += [linear, nn.ReLU() if i < len(weights) - 1 else nn.Tanh()]
+    return nn.Sequential(*layers).eval()
+
+
+def load_actor(path: str | Path) -> nn.Module:
+    """``actor=``: a torch-saved ``nn.Module``, or a state dict (optionally under ``state_dict``) of a ReLU MLP."""
+    path = Path(path).expanduser()
+    if not path.is_file():
+        raise CheckpointError(f"actor={path}: no such file")
+    try:
+        obj = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as exc:  # noqa: BLE001
+        raise CheckpointError(f"actor {path} is truncated or corrupt ({type(exc).__name__}: {exc})") from exc
+    if isinstance(obj, nn.Module):
+        return obj.eval()
+    if isinstance(obj, dict):
+        try:
+            return mlp_from_state_dict(obj.get("state_dict", obj))
+        except ValueError as exc:
+            raise CheckpointError(f"actor {path}: {exc}") from exc
+    raise CheckpointError(f"actor {path} holds {type(obj).__name__}; expected an nn.Module or a state dict")
+
+
+def load_perception(path: str | Path) -> tuple[nn.Module, dict]:
+    """A perception weights file (``cnn1.pt`` / ``cnn2.pt``) or CheckpointError naming it."""
+    path = Path(path).expanduser()
+    if not path.is_file():
+        raise CheckpointError(f"perception weights {path} do not exist")
+    try:
+        return load_model(path)
+    except Exception as exc:  # noqa: BLE001  (truncated zip, bad pickle, wrong format, shape mismatch)
+        raise CheckpointError(f"perception weights {path} are truncated, corrupt or not a perception record "
+                              f"({type(exc).__name__}: {exc})") from exc
+
+
+class CarDecision(nn.Module):
+    """Views [3, H, W] (uint8 or float in [0, 1]) and distance [1] → action [1] and collision-case vector [5]."""
+
+    def __init__(self, cnn2: nn.Module, actor: nn.Module, size: Sequence[int] = (150, 150),
+                 vector: str = "onehot") -> None:
+        super().__init__()
+        if vector not in VECTOR_MODES:
+            raise ValueError(f"vector={vector!r} is invalid; allowed: {', '.join(VECTOR_MODES)}")
+        self.cnn2, self.actor = cnn2.eval(), actor.eval()
+        self.size, self.vector = tuple(int(s) for s in size), vector
+        self.register_buffer("classes", torch.arange(N_CASES - 1), persistent=False)
+
+    def forward(self, views: torch.Tensor, distance: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        probs = torch.softmax(self.cnn2(concat_views(views, self.size).unsqueeze(0)), dim=-1)
+        if self.vector == "onehot":
+            probs = (self.classes == probs.argmax(dim=-1, keepdim=True)).to(probs.dtype)
+        case = torch.cat([torch.zeros_like(probs[:, :1]), probs], dim=-1)  # entry 0: free ahead (not when blocked)
+        action = self.actor(torch.cat([distance.reshape(1, 1).to(case.dtype), case], dim=-1))
+        return action.reshape(-1), case.reshape(-1)
+
+
+class TargetViews(nn.Module):
+    """CNN1 on each of the three views: [3, H, W] → target probability per view [3] (success when ≥ 0.5)."""
+
+    def __init__(self, cnn1: nn.Module, input_size: Sequence[int] | None = None) -> None:
+        super().__init__()
+        self.cnn1 = cnn1.eval()
+        self.input_size = None if input_size is None else tuple(int(s) for s in input_size)
+
+    def forward(self, views: torch.Tensor) -> torch.Tensor:
+        return torch.softmax(self.cnn1(single_views(views, self.input_size)), dim=-1)[:, 1]
+
+
+def real_car_inputs(n: int, seed: int, layout: str = "car_static_a",
+                    image_size: Sequence[int] = (150, 150)) -> list[dict[str, torch.Tensor]]:
+    """``n`` decisions' sensor readings from the car env with random macro actions, views taken on every step."""
+    from envs.car_search import CarSearchEnv
+
+    env = CarSearchEnv(layout=layout, camera_trigger="always", success_source="external",
+                       image_size=tuple(image_size))
+    rng = np.random.default_rng(seed)
+    out = []
+    try:
+        obs, _ = env.reset(seed=seed)
+        while len(out) < n:
+            out.append({"views": torch.from_numpy(obs["views"].copy()),
+                        "vector": torch.from_numpy(obs["observation"][:ACTOR_INPUTS].copy())})
+            obs, _, terminated, truncated, _ = env.step(int(rng.integers(env.action_space.n)))
+            if terminated or truncated:
+                obs, _ = env.reset(seed=int(rng.integers(2**31)))
+    finally:
+        env.close()
+    return out
+
+
+def car_graphs(cnn2: nn.Module, actor: nn.Module, cnn1: nn.Module | None, cnn1_size: Sequence[int] | None,
+               view_size: Sequence[int], real: list[dict[str, torch.Tensor]], seed: int,
+               vector: str = "onehot") -> dict[str, Graph]:
+    """The Graphs of the car: ``car_decision``, ``car_actor``, ``cnn2`` and (with CNN1) ``cnn1`` / ``car_target``."""
+    gen = torch.Generator().manual_seed(seed)
+    h, w = (int(s) for s in view_size)
+    size = tuple(getattr(cnn2, "input_size", (150, 150)))
+    views = [torch.randint(0, 256, (3, h, w), generator=gen, dtype=torch.uint8) for _ in range(4)]
+    dists = [0.02 + 0.23 * torch.rand(1, generator=gen) for _ in range(4)]
+    case = torch.zeros(8, N_CASES)
+    case[torch.arange(8), torch.randint(0, N_CASES, (8,), generator=gen)] = 1.0
+    actor_in = torch.cat([4.0 * torch.rand(8, 1, generator=gen), case], dim=-1)
+    o_co = torch.rand(4, 1, *size, generator=gen)
+    decision = CarDecision(cnn2, actor, size, vector)
+    graphs = {
+        "car_decision": Graph("car_decision", decision, ("views", "distance"), ("action", "collision_case"),
+                              (views[0], dists[0]), list(zip(views, dists)),
+                              [(r["views"], r["vector"][:1]) for r in real]),
+        "car_actor": Graph("car_actor", actor, ("actor_input",), ("action",), (actor_in[:1],), [(actor_in,)],
+                           [(torch.stack([r["vector"] for r in real]),)] if real else [], batch_axis=True),
+        "cnn2": Graph("cnn2", cnn2, ("o_co",), ("logits",), (o_co[:1],), [(o_co,)],
+                      [(torch.stack([concat_views(r["views"], size) for r in real]),)] if real else [],
+                      batch_axis=True),
+    }
+    if cnn1 is not None:
+        cs = tuple(cnn1_size or (h, w))
+        one = torch.rand(4, 1, *cs, generator=gen)
+        real_views = [single_views(r["views"], cs) for r in real]
+        graphs["cnn1"] = Graph("cnn1", cnn1, ("view",), ("logits",), (one[:1],), [(one,)],
+                               [(torch.cat(real_views),)] if real else [], batch_axis=True)
+        graphs["car_target"] = Graph("car_target", TargetViews(cnn1, cs), ("views",), ("p_target",), (views[0],),
+                                     [(v,) for v in views], [(r["views"],) for r in real])
+    return graphs
