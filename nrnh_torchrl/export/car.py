@@ -90,20 +90,55 @@ def load_perception(path: str | Path) -> tuple[nn.Module, dict]:
                               f"({type(exc).__name__}: {exc})") from exc
 
 
+def area_matrix(n_in: int, n_out: int) -> torch.Tensor:
+    """(n_out, n_in) averaging matrix of adaptive average pooling (``interpolate(mode="area")``) along one axis."""
+    m = torch.zeros(n_out, n_in)
+    for i in range(n_out):
+        start, end = (i * n_in) // n_out, -((-(i + 1) * n_in) // n_out)
+        m[i, start:end] = 1.0 / (end - start)
+    return m
+
+
+class AreaResize(nn.Module):
+    """``interpolate(mode="area")`` to ``size`` as two matrix products: ONNX has no adaptive pooling for sizes that
+    do not divide the input, so images are resized this way only then (otherwise the training code's own op)."""
+
+    def __init__(self, in_size: Sequence[int], size: Sequence[int]) -> None:
+        super().__init__()
+        (h, w), (oh, ow) = in_size, size
+        self.register_buffer("rows", area_matrix(int(h), int(oh)), persistent=False)
+        self.register_buffer("cols", area_matrix(int(w), int(ow)).T.contiguous(), persistent=False)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.rows @ x @ self.cols
+
+
+def _needs_matrix(in_size: Sequence[int], size: Sequence[int] | None) -> bool:
+    return size is not None and any(int(a) % int(b) for a, b in zip(in_size, size))
+
+
 class CarDecision(nn.Module):
     """Views [3, H, W] (uint8 or float in [0, 1]) and distance [1] → action [1] and collision-case vector [5]."""
 
     def __init__(self, cnn2: nn.Module, actor: nn.Module, size: Sequence[int] = (150, 150),
-                 vector: str = "onehot") -> None:
+                 vector: str = "onehot", view_size: Sequence[int] = (150, 150)) -> None:
         super().__init__()
         if vector not in VECTOR_MODES:
             raise ValueError(f"vector={vector!r} is invalid; allowed: {', '.join(VECTOR_MODES)}")
         self.cnn2, self.actor = cnn2.eval(), actor.eval()
         self.size, self.vector = tuple(int(s) for s in size), vector
+        self.view_size = tuple(int(s) for s in view_size)
+        o_co = (self.view_size[0], 3 * self.view_size[1])
+        self.resize = AreaResize(o_co, self.size) if _needs_matrix(o_co, self.size) else None
         self.register_buffer("classes", torch.arange(N_CASES - 1), persistent=False)
 
+    def o_co(self, views: torch.Tensor) -> torch.Tensor:
+        if self.resize is None:
+            return concat_views(views, self.size)
+        return self.resize(concat_views(views, None))
+
     def forward(self, views: torch.Tensor, distance: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        probs = torch.softmax(self.cnn2(concat_views(views, self.size).unsqueeze(0)), dim=-1)
+        probs = torch.softmax(self.cnn2(self.o_co(views).unsqueeze(0)), dim=-1)
         if self.vector == "onehot":
             probs = (self.classes == probs.argmax(dim=-1, keepdim=True)).to(probs.dtype)
         case = torch.cat([torch.zeros_like(probs[:, :1]), probs], dim=-1)  # entry 0: free ahead (not when blocked)
@@ -114,13 +149,17 @@ class CarDecision(nn.Module):
 class TargetViews(nn.Module):
     """CNN1 on each of the three views: [3, H, W] → target probability per view [3] (success when ≥ 0.5)."""
 
-    def __init__(self, cnn1: nn.Module, input_size: Sequence[int] | None = None) -> None:
+    def __init__(self, cnn1: nn.Module, input_size: Sequence[int] | None = None,
+                 view_size: Sequence[int] = (150, 150)) -> None:
         super().__init__()
         self.cnn1 = cnn1.eval()
         self.input_size = None if input_size is None else tuple(int(s) for s in input_size)
+        view_size = tuple(int(s) for s in view_size)
+        self.resize = AreaResize(view_size, self.input_size) if _needs_matrix(view_size, self.input_size) else None
 
     def forward(self, views: torch.Tensor) -> torch.Tensor:
-        return torch.softmax(self.cnn1(single_views(views, self.input_size)), dim=-1)[:, 1]
+        x = single_views(views, self.input_size) if self.resize is None else self.resize(single_views(views))
+        return torch.softmax(self.cnn1(x), dim=-1)[:, 1]
 
 
 def real_car_inputs(n: int, seed: int, layout: str = "car_static_a",
@@ -158,7 +197,7 @@ def car_graphs(cnn2: nn.Module, actor: nn.Module, cnn1: nn.Module | None, cnn1_s
     case[torch.arange(8), torch.randint(0, N_CASES, (8,), generator=gen)] = 1.0
     actor_in = torch.cat([4.0 * torch.rand(8, 1, generator=gen), case], dim=-1)
     o_co = torch.rand(4, 1, *size, generator=gen)
-    decision = CarDecision(cnn2, actor, size, vector)
+    decision = CarDecision(cnn2, actor, size, vector, (h, w))
     graphs = {
         "car_decision": Graph("car_decision", decision, ("views", "distance"), ("action", "collision_case"),
                               (views[0], dists[0]), list(zip(views, dists)),
@@ -167,14 +206,14 @@ def car_graphs(cnn2: nn.Module, actor: nn.Module, cnn1: nn.Module | None, cnn1_s
                            [(torch.stack([r["vector"] for r in real]),)] if real else [], batch_axis=True),
         "cnn2": Graph("cnn2", cnn2, ("o_co",), ("logits",), (o_co[:1],), [(o_co,)],
                       [(torch.stack([concat_views(r["views"], size) for r in real]),)] if real else [],
-                      batch_axis=True),
+                      batch_axis=True, logits=True),
     }
     if cnn1 is not None:
         cs = tuple(cnn1_size or (h, w))
         one = torch.rand(4, 1, *cs, generator=gen)
         real_views = [single_views(r["views"], cs) for r in real]
         graphs["cnn1"] = Graph("cnn1", cnn1, ("view",), ("logits",), (one[:1],), [(one,)],
-                               [(torch.cat(real_views),)] if real else [], batch_axis=True)
-        graphs["car_target"] = Graph("car_target", TargetViews(cnn1, cs), ("views",), ("p_target",), (views[0],),
-                                     [(v,) for v in views], [(r["views"],) for r in real])
+                               [(torch.cat(real_views),)] if real else [], batch_axis=True, logits=True)
+        graphs["car_target"] = Graph("car_target", TargetViews(cnn1, cs, (h, w)), ("views",), ("p_target",),
+                                     (views[0],), [(v,) for v in views], [(r["views"],) for r in real])
     return graphs

@@ -38,6 +38,7 @@ class Graph:
     random_inputs: list[Inputs]
     real_inputs: list[Inputs] = field(default_factory=list)
     batch_axis: bool = False
+    logits: bool = False  # outputs are raw logits: checked against a tolerance scaled by their size (diff_entry)
 
 
 def as_numpy(outputs: object) -> list[np.ndarray]:
@@ -91,14 +92,33 @@ def _torch_run(module: nn.Module, inputs: Inputs) -> list[np.ndarray]:
         return as_numpy(module(*inputs))
 
 
-def _diff(run_a: object, run_b: object, sets: list[Inputs]) -> float | None:
+def _diff(run_a: object, run_b: object, sets: list[Inputs]) -> tuple[float, float] | None:
+    """(max |a − b|, max |b|) over every input set, or None without inputs."""
     if not sets:
         return None
-    return max(max_abs_diff(run_a(x), run_b(x)) for x in sets)
+    gaps, refs = [], []
+    for x in sets:
+        b = run_b(x)
+        gaps.append(max_abs_diff(run_a(x), b))
+        refs.append(max(float(np.max(np.abs(o))) for o in b))
+    return max(gaps), max(refs)
 
 
-def diff_entry(value: float | None, tolerance: float = TOLERANCE) -> dict:
-    return {"max_abs_diff": value, "within_tolerance": None if value is None else bool(value <= tolerance)}
+def diff_entry(found: tuple[float, float] | float | None, scaled: bool = False) -> dict:
+    """A checked difference: ≤ TOLERANCE absolute, or (``scaled``, raw logits) ≤ TOLERANCE · max(1, max |output|).
+
+    Raw logits of CNN2 reach ~60 and its fc1 sums 82,944 products: float32 PyTorch itself is ~1e-5 away from the
+    float64 result there, so an absolute 1e-5 would test rounding noise; probabilities, case vectors and actions
+    (what the robot acts on) are always held to the absolute tolerance.
+    """
+    if found is None:
+        return {"max_abs_diff": None, "within_tolerance": None}
+    gap, ref = found if isinstance(found, tuple) else (found, 0.0)
+    tol = TOLERANCE * max(1.0, ref) if scaled else TOLERANCE
+    entry = {"max_abs_diff": gap, "within_tolerance": bool(gap <= tol)}
+    if scaled:
+        entry |= {"tolerance": tol, "max_abs_output": ref, f"within_{TOLERANCE:g}_absolute": bool(gap <= TOLERANCE)}
+    return entry
 
 
 def export_graph(graph: Graph, out_dir: Path, decisions: int) -> dict:
@@ -124,12 +144,9 @@ def export_graph(graph: Graph, out_dir: Path, decisions: int) -> dict:
         with torch.inference_mode():
             return latency_ms(lambda: m(*graph.example), decisions)
 
-    diffs = {
-        "torchscript": {"random": diff_entry(_diff(run_ts, run_torch, graph.random_inputs)),
-                        "real": diff_entry(_diff(run_ts, run_torch, graph.real_inputs))},
-        "onnxruntime": {"random": diff_entry(_diff(run_ort, run_torch, graph.random_inputs)),
-                        "real": diff_entry(_diff(run_ort, run_torch, graph.real_inputs))},
-    }
+    diffs = {name: {which: diff_entry(_diff(run, run_torch, sets), graph.logits)
+                    for which, sets in (("random", graph.random_inputs), ("real", graph.real_inputs))}
+             for name, run in (("torchscript", run_ts), ("onnxruntime", run_ort))}
     return {
         "files": {"torchscript": ts_path.name, "onnx": onnx_path.name},
         "file_bytes": {"torchscript": ts_path.stat().st_size, "onnx": onnx_path.stat().st_size},
@@ -157,7 +174,8 @@ def failed_checks(report: dict, prefix: str = "") -> list[str]:
     for key, value in report.items():
         if isinstance(value, dict):
             if value.get("within_tolerance") is False:
-                bad.append(f"{prefix}{key}: max |diff| {value['max_abs_diff']:.3g} > {TOLERANCE:g}")
+                bad.append(f"{prefix}{key}: max |diff| {value['max_abs_diff']:.3g} > "
+                           f"{value.get('tolerance', TOLERANCE):.3g}")
             else:
                 bad.extend(failed_checks(value, f"{prefix}{key}."))
     return bad

@@ -14,7 +14,7 @@ from pathlib import Path
 import torch
 from torch import nn
 
-from nrnh_torchrl.export.car import RANDOM_ACTOR, car_actor, car_graphs, load_perception, real_car_inputs
+from nrnh_torchrl.export.car import RANDOM_ACTOR, CarDecision, car_actor, car_graphs, load_perception, real_car_inputs
 from nrnh_torchrl.export.formats import TOLERANCE, diff_entry, export_graph, failed_checks
 from nrnh_torchrl.export.measure import MEMORY_METHOD, one_thread, weight_bytes
 from nrnh_torchrl.export.policy import eval_policy_actions, load_policy, policy_graph
@@ -24,6 +24,8 @@ from nrnh_torchrl.perception_report import write_json
 REPORT = "export_report.json"
 LATENCY_METHOD = ("one decision (batch 1) per call, time.perf_counter_ns, 20 warm-up calls; torch.set_num_threads(1), "
                   "onnxruntime intra/inter-op threads 1, sequential execution, CPUExecutionProvider")
+TOLERANCE_RULE = ("max |exported - PyTorch| <= tolerance for actions, case vectors and probabilities; raw logits "
+                  "(cnn1, cnn2 files) <= tolerance * max(1, max |logit|), their absolute check is recorded beside it")
 CAR_LATENCY_TARGET_MS = 2.0
 CAR_WEIGHT_TARGET_BYTES = 1_000_000  # 1 MB (decimal)
 
@@ -36,8 +38,8 @@ def _header(kind: str, decisions: int) -> dict:
     import onnx
     import onnxruntime
 
-    return {"kind": kind, "tolerance": TOLERANCE, "decisions_timed": decisions, "latency_method": LATENCY_METHOD,
-            "memory_method": MEMORY_METHOD,
+    return {"kind": kind, "tolerance": TOLERANCE, "tolerance_rule": TOLERANCE_RULE, "decisions_timed": decisions,
+            "latency_method": LATENCY_METHOD, "memory_method": MEMORY_METHOD,
             "versions": {"torch": torch.__version__, "onnx": onnx.__version__, "onnxruntime": onnxruntime.__version__,
                          "python": platform.python_version()},
             "machine": platform.machine(), "processor": platform.processor() or None}
@@ -99,10 +101,10 @@ def export_car(cnn2: nn.Module | str | Path, actor: nn.Module | None, out_dir: s
     perception weights files. ``real`` decisions of the car env (views rendered every step) check the files on
     real camera views as well as on random ones.
     """
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     cnn2_model, cnn2_record = _as_model(cnn2)
     cnn1_model, cnn1_record = _as_model(cnn1)
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
     label = actor_label or ("given nn.Module" if actor is not None else RANDOM_ACTOR)
     actor = car_actor(seed=seed) if actor is None else actor.eval()
     with one_thread():
@@ -122,7 +124,7 @@ def export_car(cnn2: nn.Module | str | Path, actor: nn.Module | None, out_dir: s
         report["targets"] = _car_targets(report["graphs"]["car_decision"], cnn2_model, actor)
         if quantize:
             decision = graphs["car_decision"]
-            q = type(decision.module)(cnn2_model, quantized_actor(actor), decision.module.size, vector)
+            q = CarDecision(cnn2_model, quantized_actor(actor), decision.module.size, vector, view_size)
             report["quantized"] = quantization_report(decision, q, out_dir, decisions, "actor MLP only (CNN2 float)")
         else:
             report["quantized"] = None
