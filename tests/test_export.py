@@ -158,7 +158,7 @@ def car_export(tmp_path_factory) -> tuple[Path, dict, CarDecision]:
     cnn2 = build_model("cnn2", input_size=[150, 150], n_classes=4)
     torch.save(model_record(cnn2, "cnn2", {"input_size": [150, 150], "n_classes": 4}, [150, 150]), folder / "cnn2.pt")
     out = folder / "export"
-    report = export_car(folder / "cnn2.pt", None, out, decisions=5, real=2, seed=0)
+    report = export_car(folder / "cnn2.pt", None, out, decisions=5, real=2, seed=0, quantize=True)
     return out, report, CarDecision(cnn2.eval(), car_actor(seed=0), (150, 150))
 
 
@@ -178,6 +178,9 @@ def test_car_export_report(car_export):
         "pytorch", "torchscript", "onnxruntime"}
     assert t["weight_bytes_cnn2_plus_actor"]["float32"] > 1_000_000  # CNN2 as specified is ~40 MB
     assert not t["weight_bytes_cnn2_plus_actor"]["met"]
+    q = report["quantized"]
+    assert q["success_rate_change"] is None and q["quantized_part"].startswith("actor")
+    assert q["state_dict_bytes"]["int8"] < q["state_dict_bytes"]["float32"]
 
 
 def test_robot_loop_decides_without_torch(car_export, policy_export, tmp_path):

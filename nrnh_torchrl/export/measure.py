@@ -19,7 +19,8 @@ from torch import nn
 
 MEMORY_METHOD = ("torch.profiler memory timeline (profile_memory=True) of one batch-1 decision: bytes held by "
                  "torch's CPU allocator; activations = peak of tensors created during the call, total = that plus "
-                 "the tensors that existed before it (weights, input)")
+                 "the tensors that existed before it (weights, input); onnxruntime: null, its own arena allocator is "
+                 "invisible to torch's profiler")
 
 
 @contextlib.contextmanager
