@@ -30,9 +30,9 @@ GRAPH_FIELDS = {"files", "file_bytes", "inputs", "outputs", "parameter_count", "
 
 @pytest.fixture(scope="module")
 def run_dirs(tmp_path_factory) -> dict[str, Path]:
-    """Tiny real SphereNav trainings (SAC and TD3, 200 frames) with their checkpoints."""
+    """Tiny real SphereNav trainings (SAC, TD3, DDPG; 200 frames) with their checkpoints."""
     out = {}
-    for algo in ("sac", "td3"):
+    for algo in ("sac", "td3", "ddpg"):
         run_dir = tmp_path_factory.mktemp(f"run_{algo}")
         overrides = [o for o in TINY if not o.startswith("logger=")]
         run(compose_cfg(overrides + ["logger=none", "env=spherenav_final", f"algo={algo}", "train.total_frames=200",
@@ -47,7 +47,7 @@ def policy_export(run_dirs, tmp_path_factory) -> tuple[Path, dict]:
     return out, export_policy(run_dirs["sac"], out, decisions=30, quantize=True, real=100)
 
 
-@pytest.mark.parametrize("algo", ["sac", "td3"])
+@pytest.mark.parametrize("algo", ["sac", "td3", "ddpg"])
 def test_deployed_module_equals_eval_policy(run_dirs, algo):
     policy = load_policy(run_dirs[algo])
     try:
@@ -181,6 +181,13 @@ def test_car_export_report(car_export):
     q = report["quantized"]
     assert q["success_rate_change"] is None and q["quantized_part"].startswith("actor")
     assert q["state_dict_bytes"]["int8"] < q["state_dict_bytes"]["float32"]
+
+
+def test_car_export_refuses_an_actor_of_the_wrong_input_size(car_export, run_dirs, tmp_path, capsys):
+    out, _, _ = car_export
+    folder = out.parent  # holds cnn2.pt
+    assert main([f"checkpoint={folder}", f"actor={run_dirs['sac']}", f"out={tmp_path}"]) == 2
+    assert "does not take 6 floats" in _error_line(capsys)
 
 
 def test_robot_loop_decides_without_torch(car_export, policy_export, tmp_path):

@@ -60,22 +60,47 @@ def mlp_from_state_dict(state: dict) -> nn.Sequential:
 
 
 def load_actor(path: str | Path) -> nn.Module:
-    """``actor=``: a torch-saved ``nn.Module``, or a state dict (optionally under ``state_dict``) of a ReLU MLP."""
+    """``actor=``: a torch-saved ``nn.Module``, a state dict (optionally under ``state_dict``) of a ReLU MLP, or an
+    off-policy car checkpoint / run folder (SAC, TD3, DDPG: its deployed policy, observation statistics folded in)."""
+    from nrnh_torchrl.export.policy import load_policy
+
     path = Path(path).expanduser()
+    if path.is_dir():
+        return _policy_module(load_policy(path))
     if not path.is_file():
-        raise CheckpointError(f"actor={path}: no such file")
+        raise CheckpointError(f"actor={path}: no such file or run folder")
     try:
         obj = torch.load(path, map_location="cpu", weights_only=False)
     except Exception as exc:  # noqa: BLE001
         raise CheckpointError(f"actor {path} is truncated or corrupt ({type(exc).__name__}: {exc})") from exc
     if isinstance(obj, nn.Module):
         return obj.eval()
+    if isinstance(obj, dict) and "learner" in obj and "config" in obj:
+        return _policy_module(load_policy(path))
     if isinstance(obj, dict):
         try:
             return mlp_from_state_dict(obj.get("state_dict", obj))
         except ValueError as exc:
             raise CheckpointError(f"actor {path}: {exc}") from exc
     raise CheckpointError(f"actor {path} holds {type(obj).__name__}; expected an nn.Module or a state dict")
+
+
+def _policy_module(policy: object) -> nn.Module:
+    policy.close()
+    return policy.module
+
+
+def check_actor(actor: nn.Module) -> None:
+    """The actor must map [B, 6] → [B, 1]: ValueError naming what it did instead."""
+    try:
+        with torch.no_grad():
+            out = actor(torch.zeros(1, ACTOR_INPUTS))
+    except Exception as exc:  # noqa: BLE001
+        raise ValueError(f"the car actor does not take {ACTOR_INPUTS} floats [distance, collision-case vector (5)]: "
+                         f"{type(exc).__name__}: {exc}") from exc
+    if not isinstance(out, torch.Tensor) or out.numel() != 1:
+        raise ValueError(f"the car actor must return one action value per input; it returned "
+                         f"{tuple(out.shape) if isinstance(out, torch.Tensor) else type(out).__name__}")
 
 
 def load_perception(path: str | Path) -> tuple[nn.Module, dict]:

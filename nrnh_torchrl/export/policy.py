@@ -16,13 +16,16 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 from torch import nn
+from torchrl.envs import TransformedEnv
 from torchrl.envs.transforms import VecNormV2
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import TanhModule
 
-from nrnh_torchrl.envs import make_gym_env, obs_normalizer
-from nrnh_torchrl.errors import ConfigError
-from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, RestoredAgent, resolve_checkpoint, restore_agent
+from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.envs import make_env, make_gym_env, obs_normalizer
+from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, resolve_checkpoint
 from nrnh_torchrl.export.formats import Graph
 
 EXPORTABLE_ALGOS = ("sac", "td3", "ddpg")
@@ -75,7 +78,44 @@ def observation_stats(env: object, dim: int) -> tuple[torch.Tensor, torch.Tensor
     return frozen.loc.detach().reshape(dim), frozen.scale.detach().reshape(dim), f"folded in ({kind})"
 
 
-def deployed_policy(agent: RestoredAgent, algo: str) -> tuple[DeployedPolicy, str]:
+@dataclass
+class Agent:
+    """The checkpoint's own env (frozen observation statistics) and its algorithm with the trained weights."""
+
+    env: TransformedEnv
+    parts: AlgorithmParts
+
+
+def restore(ckpt: LoadedCheckpoint, seed: int) -> Agent:
+    """Rebuild env and algorithm from the checkpoint's config and load the loss weights and VecNormV2 statistics.
+
+    Unlike ``evaluation.policy_io.restore_agent`` there is no cross-env compatibility check: the env is the
+    checkpoint's own (and that check cannot read Dict observation spaces such as the car's).
+    """
+    cfg, state = ckpt.config, ckpt.state
+    algo = cfg["algo"]["name"]
+    if algo not in EXPORTABLE_ALGOS:
+        raise ConfigError(f"checkpoint {ckpt.path} is algo={algo!r}, which cannot be exported; allowed: "
+                          f"{', '.join(EXPORTABLE_ALGOS)}")
+    env = make_env(cfg["env"], cfg.get("reward"), seed, cfg["obs_norm"])
+    try:
+        parts = build_algorithm(cfg["algo"], env)
+        parts.loss.load_state_dict(state["learner"]["loss"])
+        norm = obs_normalizer(env)
+        if norm is not None:
+            if state.get("obs_norm") is not None:
+                norm.load_state_dict(state["obs_norm"])
+            norm.freeze()
+    except (RuntimeError, KeyError, TypeError) as exc:
+        env.close()
+        raise CheckpointError(f"checkpoint {ckpt.path} does not load into its own algorithm config: {exc}") from exc
+    except BaseException:
+        env.close()
+        raise
+    return Agent(env, parts)
+
+
+def deployed_policy(agent: Agent, algo: str) -> tuple[DeployedPolicy, str]:
     """Build :class:`DeployedPolicy` from a restored agent's evaluation policy; returns it and the norm source."""
     if algo not in EXPORTABLE_ALGOS:
         raise ConfigError(f"algo={algo!r} cannot be exported; allowed: {', '.join(EXPORTABLE_ALGOS)}")
@@ -114,7 +154,7 @@ def real_observations(ckpt: LoadedCheckpoint, n: int, seed: int) -> torch.Tensor
     return torch.from_numpy(np.stack(out)) if out else torch.zeros(0, 0)
 
 
-def eval_policy_actions(agent: RestoredAgent, obs: torch.Tensor) -> torch.Tensor:
+def eval_policy_actions(agent: Agent, obs: torch.Tensor) -> torch.Tensor:
     """What training's own stack does with raw ``obs``: the env's frozen normaliser, then ``parts.eval_policy``."""
     td = TensorDict({"observation": obs.clone()}, batch_size=obs.shape[:1])
     norm = obs_normalizer(agent.env)
@@ -129,7 +169,7 @@ class LoadedPolicy:
     """Everything the export needs from an off-policy checkpoint."""
 
     checkpoint: LoadedCheckpoint
-    agent: RestoredAgent
+    agent: Agent
     module: DeployedPolicy
     normalisation: str
 
@@ -140,7 +180,7 @@ class LoadedPolicy:
 def load_policy(target: str | Path, seed: int = 0) -> LoadedPolicy:
     """``checkpoint=`` (file or run dir) → the deployed module, plus the restored agent to check it against."""
     ckpt = resolve_checkpoint(target)
-    agent = restore_agent(ckpt, ckpt.config["env"], seed=seed)
+    agent = restore(ckpt, seed)
     try:
         module, source = deployed_policy(agent, ckpt.config["algo"]["name"])
     except BaseException:

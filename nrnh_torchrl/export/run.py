@@ -14,7 +14,16 @@ from pathlib import Path
 import torch
 from torch import nn
 
-from nrnh_torchrl.export.car import RANDOM_ACTOR, CarDecision, car_actor, car_graphs, load_perception, real_car_inputs
+from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.export.car import (
+    RANDOM_ACTOR,
+    CarDecision,
+    car_actor,
+    car_graphs,
+    check_actor,
+    load_perception,
+    real_car_inputs,
+)
 from nrnh_torchrl.export.formats import TOLERANCE, diff_entry, export_graph, failed_checks
 from nrnh_torchrl.export.measure import MEMORY_METHOD, one_thread, weight_bytes
 from nrnh_torchrl.export.policy import eval_policy_actions, load_policy, policy_graph
@@ -107,6 +116,10 @@ def export_car(cnn2: nn.Module | str | Path, actor: nn.Module | None, out_dir: s
     out_dir.mkdir(parents=True, exist_ok=True)
     label = actor_label or ("given nn.Module" if actor is not None else RANDOM_ACTOR)
     actor = car_actor(seed=seed) if actor is None else actor.eval()
+    try:
+        check_actor(actor)
+    except ValueError as exc:
+        raise ConfigError(str(exc)) from exc
     with one_thread():
         real_inputs = real_car_inputs(real, seed, layout, view_size) if real > 0 else []
         graphs = car_graphs(cnn2_model, actor, cnn1_model, cnn1_record.get("input_size"), view_size, real_inputs,
