@@ -7,6 +7,7 @@ more than ``TOLERANCE`` — a file that does not reproduce the policy must not r
 
 from __future__ import annotations
 
+import os
 import platform
 from collections.abc import Sequence
 from pathlib import Path
@@ -51,7 +52,19 @@ def _header(kind: str, decisions: int) -> dict:
             "latency_method": LATENCY_METHOD, "memory_method": MEMORY_METHOD,
             "versions": {"torch": torch.__version__, "onnx": onnx.__version__, "onnxruntime": onnxruntime.__version__,
                          "python": platform.python_version()},
-            "machine": platform.machine(), "processor": platform.processor() or None}
+            "machine": platform.machine(), "cpu": _cpu_model(), "cpu_count": os.cpu_count(),
+            "load_average_1min_at_start": round(os.getloadavg()[0], 2)}
+
+
+def _cpu_model() -> str | None:
+    """The CPU's model name (Linux), so latencies can be read against the machine that produced them."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or None
 
 
 def _finish(report: dict, out_dir: Path) -> dict:
