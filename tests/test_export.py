@@ -97,6 +97,27 @@ def test_policy_files_match_pytorch_and_report_is_complete(policy_export):
     assert np.abs(onnx_out - ref).max() <= TOL
 
 
+def test_export_fails_loudly_when_a_file_does_not_reproduce_pytorch(run_dirs, tmp_path, monkeypatch, capsys):
+    import nrnh_torchrl.export.formats as formats
+
+    real_session = formats.ort_session
+
+    class Off:  # an onnxruntime session whose outputs are 1e-3 off
+        def __init__(self, path):
+            self.inner = real_session(path)
+
+        def run(self, names, feed):
+            return [o + 1e-3 for o in self.inner.run(names, feed)]
+
+    monkeypatch.setattr(formats, "ort_session", Off)
+    assert main([f"checkpoint={run_dirs['td3']}", f"out={tmp_path}", "decisions=5", "real=10"]) == 1
+    err = _error_line(capsys)
+    assert "onnxruntime.random" in err and "onnxruntime.real" in err
+    report = json.loads((tmp_path / "export_report.json").read_text())
+    assert report["ok"] is False and len(report["failures"]) == 2
+    assert report["policy"]["diff_vs_pytorch"]["onnxruntime"]["real"]["within_tolerance"] is False
+
+
 def _error_line(capsys) -> str:
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1, err
