@@ -20,6 +20,7 @@ from nrnh_torchrl.export.formats import ort_session
 from nrnh_torchrl.export.policy import eval_policy_actions, real_observations
 from nrnh_torchrl.models.cnn import build_model, model_record
 from nrnh_torchrl.pipeline import run
+from nrnh_torchrl.vision import concat_views
 from tests.conftest import ROOT, TINY, compose_cfg
 
 pytest.importorskip("onnxruntime")
@@ -202,6 +203,18 @@ def test_car_export_report(car_export):
     q = report["quantized"]
     assert q["success_rate_change"] is None and q["quantized_part"].startswith("actor")
     assert q["state_dict_bytes"]["int8"] < q["state_dict_bytes"]["float32"]
+
+
+def test_smaller_cnn2_variant_exports_through_the_onnx_safe_resize(tmp_path):
+    torch.manual_seed(1)
+    small = build_model("cnn2", input_size=[64, 64], n_classes=4)  # 150 x 450 O_co -> 64 x 64: no integer factor
+    report = export_car(small, car_actor(seed=1), tmp_path, decisions=3, real=0)
+    assert report["ok"], report["failures"]
+    assert report["graphs"]["cnn2"]["parameter_count"] < 2_000_000
+    decision = CarDecision(small.eval(), car_actor(seed=1), (64, 64))
+    assert decision.resize is not None
+    views = torch.randint(0, 256, (3, 150, 150), dtype=torch.uint8)
+    assert float((decision.o_co(views) - concat_views(views, (64, 64))).abs().max()) <= 1e-6
 
 
 def test_car_export_refuses_an_actor_of_the_wrong_input_size(car_export, run_dirs, tmp_path, capsys):

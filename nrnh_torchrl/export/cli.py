@@ -14,7 +14,8 @@ from pathlib import Path
 from nrnh_torchrl.errors import CheckpointError, ConfigError
 
 USAGE = ("usage: python -m nrnh_torchrl.export checkpoint=<ckpt file | run dir | perception dir> [out=<dir>] "
-         "[quantize=true|false] [decisions=1000] [real=<n>] [seed=0] [actor=<file>] [vector=onehot|probs]")
+         "[quantize=true|false] [decisions=1000] [real=<n>] [seed=0] [actor=<file>] [vector=onehot|probs] "
+         "[cnn2=<another trained cnn2.pt, e.g. a smaller variant>]")
 
 
 def _int(low: int) -> Callable[[str, str], int]:
@@ -54,7 +55,7 @@ def _path(key: str, raw: str) -> str:
 
 KEYS: dict[str, Callable[[str, str], object]] = {
     "checkpoint": _path, "out": _path, "quantize": _bool, "decisions": _int(1), "real": _int(0), "seed": _int(0),
-    "actor": _path, "vector": _choice("onehot", "probs"),
+    "actor": _path, "vector": _choice("onehot", "probs"), "cnn2": _path,
 }
 
 
@@ -90,9 +91,10 @@ def run_export(opts: dict) -> dict:
         out = Path(opts.get("out", target / "export"))
         actor = load_actor(opts["actor"]) if "actor" in opts else None
         cnn1 = target / "cnn1.pt" if (target / "cnn1.pt").exists() else None
-        return export_car(target / "cnn2.pt", actor, out, cnn1, real=opts.get("real", 20),
+        cnn2 = Path(opts["cnn2"]).expanduser() if "cnn2" in opts else target / "cnn2.pt"
+        return export_car(cnn2, actor, out, cnn1, real=opts.get("real", 20),
                           vector=opts.get("vector", "onehot"), actor_label=opts.get("actor"), **common)
-    for key in ("actor", "vector"):
+    for key in ("actor", "vector", "cnn2"):
         if key in opts:
             raise ConfigError(f"{key}= applies to a perception folder (with cnn2.pt); checkpoint={target} is not one")
     run_dir = target if target.is_dir() else (target.parent.parent if target.parent.name == "checkpoints"
