@@ -166,5 +166,6 @@ def _car_targets(decision: dict, cnn2: nn.Module, actor: nn.Module) -> dict:
         "weight_bytes_cnn2_plus_actor": {"target": CAR_WEIGHT_TARGET_BYTES, "float32": size,
                                          "met": size <= CAR_WEIGHT_TARGET_BYTES},
         "note": ("CNN2 as specified (Table 2) has most of its parameters in fc1 (64·36·36 → 120); a smaller trained "
-                 "CNN2 (e.g. a smaller perception.cnn2.input_size) exports with the same command — none is invented"),
+                 "CNN2 (e.g. a smaller perception.cnn2.input_size) exports with cnn2=<its cnn2.pt>; none was trained, "
+                 "so none is reported"),
     }
