@@ -203,7 +203,9 @@ def _run_phases(plain: dict, run_dir: Path, done: list[Path], phases: list[str],
                                         log_fn, steps_so_far)
         steps_so_far += result.steps
         result.reaction_delay_ms = reaction_delay_ms(eval_env, parts.eval_policy, eval_seed)
-        evaluation = evaluate_car(eval_env, parts.eval_policy, eval_episodes, eval_seed)
+        last = i == len(phases) - 1
+        n_eval = eval_episodes if last else int(pipe.get("phase_eval_episodes") or eval_episodes)
+        evaluation = evaluate_car(eval_env, parts.eval_policy, n_eval, eval_seed)
         record = {**result.to_dict(), "algo": algo["name"] if spec["loss"] == "drl" else spec["loss"],
                   "eval": evaluation}
         results.append(record)

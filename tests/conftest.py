@@ -16,6 +16,8 @@ CONF = ROOT / "conf"
 
 # A training run small enough for a unit test: tiny nets, short episodes, few evaluation episodes.
 TINY = [
+    # the default env is the NRNH-AR car (tri-fold pipeline); these tiny runs train SAC on SphereNav
+    "env=spherenav_final",
     "logger=csv",
     "train.total_frames=300",
     "train.frames_per_batch=50",

@@ -68,7 +68,7 @@ def test_unknown_key_is_rejected():
     ],
 )
 def test_wrong_type_or_range_is_one_clear_line(override, message):
-    cfg = OmegaConf.to_container(compose_cfg([override]), resolve=True)
+    cfg = OmegaConf.to_container(compose_cfg(["env=spherenav_final", override]), resolve=True)
     with pytest.raises(ConfigError) as info:
         check_config(cfg)
     assert message in str(info.value)

@@ -14,6 +14,8 @@ pipeline:
   init_from: ${init_from}
   # true: refuse to start without init_from or an earlier run's checkpoint of the previous phase (phase=usl / drl)
   require_init: false
+  # evaluation episodes after each phase but the last (which uses eval.episodes)
+  phase_eval_episodes: 20
   # one experience buffer for all phases (the paper's "experience buffer memory", 10 000)
   buffer_size: 10000
   perception:
