@@ -92,7 +92,10 @@ def resolve_resume(target: str | os.PathLike) -> tuple[Path, Path, dict]:
     if target.is_dir():
         found = CheckpointManager(target).latest_good()
         if found is None:
-            raise CheckpointError(f"resume={target}: no loadable checkpoint in {target / CKPT_DIR}")
+            # a run killed before its first checkpoint has nothing to continue from: it starts over
+            raise CheckpointError(f"resume={target}: no loadable checkpoint in {target / CKPT_DIR} (the run stopped "
+                                  "before its first checkpoint, or every checkpoint is broken); start it again "
+                                  "without resume=")
         path, state = found
         return target, path, state
     if not target.exists():

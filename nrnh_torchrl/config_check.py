@@ -66,6 +66,12 @@ def check_config(cfg: Mapping) -> None:
         value = _get(cfg, key)
         if not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid; expected {allowed}")
+    exact = cfg["train"].get("exact_resume", False)  # optional key (``+train.exact_resume=true``)
+    if not isinstance(exact, bool):
+        raise ConfigError(f"train.exact_resume={exact!r} is invalid; expected true or false")
+    if exact and not cfg["train"]["save_replay_buffer"]:
+        raise ConfigError("train.exact_resume=true needs train.save_replay_buffer=true (a resumed run must get "
+                          "the replay buffer back to reproduce the uninterrupted one)")
     if not 0.0 <= cfg["algo"].get("gamma", 0.0) <= 1.0:
         raise ConfigError(f"algo.gamma={cfg['algo']['gamma']!r} is invalid; expected a number in [0, 1]")
     if cfg["threads"] != "auto" and not (isinstance(cfg["threads"], int) and cfg["threads"] >= 1):

@@ -2,6 +2,12 @@
 
 One loop serves every algorithm in the registry. Evaluation is deterministic on its own seeds; the
 observation statistics used by the eval env are a frozen copy of the training env's at that moment.
+
+Resume: a checkpoint holds the learner, the observation statistics, the counters, the global RNG streams
+and the training env's own RNG. A PyBullet episode in progress cannot be saved, so a resumed run starts a
+fresh episode where the killed run was mid-episode. With ``train.exact_resume=true`` (which needs
+``train.save_replay_buffer=true``) every run also ends its current episode at each checkpoint and starts a
+new collector, exactly as a resumed run does; an interrupted run then reproduces the uninterrupted one.
 """
 
 from __future__ import annotations
@@ -13,6 +19,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import torch
 from tensordict import TensorDictBase
 from torchrl.collectors import Collector
@@ -24,7 +31,7 @@ from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.checkpoint import CheckpointManager
-from nrnh_torchrl.envs import copy_obs_stats, obs_normalizer
+from nrnh_torchrl.envs import copy_obs_stats, gym_unwrapped, obs_normalizer
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
 from nrnh_torchrl.learner import Learner
@@ -53,6 +60,9 @@ class Progress:
     recent_outcomes: list[str] = field(default_factory=list)
     # set when stop_fn ended training before the budget (so a resumed run does not train on)
     stopped_early: bool = False
+    # the final evaluation, once done: a run killed after its last checkpoint but before summary.json
+    # reuses it on resume instead of appending a second final entry to eval_history
+    final_eval: dict | None = None
 
 
 def finished_episodes(batch: TensorDictBase, term_names: list[str]) -> list[Episode]:
@@ -128,6 +138,9 @@ class OffPolicyPhase:
             "progress": vars(self.progress).copy(),
             "update_credit": self._update_credit,
             "rng": rng_state(),
+            # the gymnasium env's own generator draws starts and layouts; without it a resumed run
+            # would replay the episodes that followed the seed instead of continuing the stream
+            "env_rng": self._env_rng().bit_generator.state,
             "config": dict(self.cfg),
             "checkpoints_written": list(self.checkpoints_written),
             "extra_modules": {k: m.state_dict() for k, m in self.parts.extra_modules.items()},
@@ -148,7 +161,17 @@ class OffPolicyPhase:
             module.load_state_dict(state["extra_modules"][key])
         if state.get("replay") is not None:
             self.replay.load_state_dict(state["replay"])
+        if state.get("env_rng") is not None:
+            self._env_rng().bit_generator.state = state["env_rng"]
         set_rng_state(state["rng"])
+
+    def _env_rng(self) -> np.random.Generator:
+        return gym_unwrapped(self.train_env).np_random
+
+    @property
+    def exact_resume(self) -> bool:
+        """Restart the collector at every checkpoint, so that runs resumed from one are bit-identical."""
+        return bool(self.cfg["train"].get("exact_resume", False))
 
     def save_checkpoint(self) -> Path:
         name = self.ckpts.path_for(self.progress.frames).name
@@ -214,15 +237,24 @@ class OffPolicyPhase:
         start = time.perf_counter()
         if remaining > 0 and not self.progress.stopped_early:
             self._collect(remaining, fpb, total, tr, ev)
-        final = None
-        if final_eval:
+        final = self.progress.final_eval
+        if final_eval and final is None:
             final = self.evaluate(int(ev["final_episodes"]))
             self._log_eval(final)
+            self.progress.final_eval = final
         self.save_checkpoint()
         return {"final_eval": final, "wall_time_s": time.perf_counter() - start}
 
     def _collect(self, remaining: int, fpb: int, total: int, tr: Mapping, ev: Mapping) -> None:
+        # One collector segment per checkpoint in exact-resume mode (see the module docstring), else one in all.
+        while self._collect_segment(total - self.progress.frames, fpb, total, tr, ev):
+            pass
+
+    def _collect_segment(self, remaining: int, fpb: int, total: int, tr: Mapping, ev: Mapping) -> bool:
+        """Collect and train until the budget, an early stop or (exact resume) a checkpoint; True = go on."""
         p = self.progress
+        if remaining <= 0 or p.stopped_early:
+            return False
         collector = Collector(
             self.train_env,
             self.parts.explore_policy,
@@ -238,6 +270,7 @@ class OffPolicyPhase:
         next_log = (p.frames // every_log + 1) * every_log
         bar = tqdm(total=total, initial=p.frames, unit="fr", disable=not tr["progress_bar"], dynamic_ncols=True)
         t0, f0, last_sr = time.perf_counter(), p.frames, float("nan")
+        restart = False
         last_losses: dict[str, float] = {}
         try:
             for batch in collector:
@@ -266,6 +299,11 @@ class OffPolicyPhase:
                 if p.frames >= next_ckpt and p.frames < total:
                     next_ckpt += every_ckpt
                     self.save_checkpoint()
+                    if self.exact_resume:
+                        # end the episode here, as a run resumed from this checkpoint will: fresh collector,
+                        # env reset drawn from the RNG state just saved
+                        restart = True
+                        break
                 bar.update(n)
                 bar.set_postfix(fps=f"{(p.frames - f0) / max(1e-9, time.perf_counter() - t0):.0f}",
                                 eval_sr=f"{last_sr:.2f}", episodes=p.episodes, refresh=False)
@@ -273,4 +311,5 @@ class OffPolicyPhase:
                     break
         finally:
             bar.close()
-            collector.shutdown()
+            collector.shutdown(close_env=not restart)  # the next segment steps the same env
+        return restart
