@@ -202,5 +202,6 @@ def load_layout(name_or_path: str | Path) -> CarLayout:
         text = path.read_text()
         data = json.loads(text) if path.suffix == ".json" else yaml.safe_load(text)
     except (OSError, json.JSONDecodeError, yaml.YAMLError) as exc:
-        raise LayoutError(f"layout {path}: cannot be parsed ({exc})") from exc
+        # YAML errors span several lines (context, caret); the CLI prints one line, so fold them
+        raise LayoutError(f"layout {path}: cannot be parsed ({' '.join(str(exc).split())})") from exc
     return parse_layout(data, str(path), default_name=path.stem)

@@ -112,4 +112,12 @@ def restore_or_raise(load: Callable[[dict], None], resume: dict | None) -> None:
     try:
         load(resume["state"])
     except (RuntimeError, KeyError, ValueError, TypeError) as exc:
-        raise CheckpointError(f"checkpoint {resume['path']} does not match this config: {exc}") from exc
+        raise CheckpointError(f"checkpoint {resume['path']} does not match this config: {one_line(exc)}") from exc
+
+
+def one_line(exc: BaseException, limit: int = 3) -> str:
+    """The first ``limit`` lines of an exception's message joined into one (torch's state-dict errors list every
+    mismatched tensor on its own line; the CLI prints a single line)."""
+    lines = [" ".join(line.split()) for line in str(exc).splitlines() if line.strip()]
+    more = f" (+{len(lines) - limit} more)" if len(lines) > limit else ""
+    return "; ".join(lines[:limit]) + more

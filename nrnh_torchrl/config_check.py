@@ -54,6 +54,18 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "algo.tau": _num(0.0, strict=True),
     "algo.batch_size": _int(1),
     "algo.buffer_size": _int(1),
+    # algorithm-specific keys: checked when the algorithm has them (torch would raise a bare ValueError later)
+    "algo.lr": _num(0.0, strict=True),
+    "algo.actor_lr": _num(0.0, strict=True),
+    "algo.critic_lr": _num(0.0, strict=True),
+    "algo.alpha_lr": _num(0.0, strict=True),
+    "algo.alpha_init": _num(0.0, strict=True),
+    "algo.num_qvalue_nets": _int(1),
+    "algo.policy_delay": _int(1),
+    "algo.policy_noise": _num(0.0),
+    "algo.noise_clip": _num(0.0),
+    "algo.exploration_sigma": _num(0.0),
+    "algo.target_update_interval": _int(1),
     "logger.log_every_frames": _int(1),
 }
 
@@ -74,6 +86,9 @@ def check_config(cfg: Mapping) -> None:
                           "the replay buffer back to reproduce the uninterrupted one)")
     if not 0.0 <= cfg["algo"].get("gamma", 0.0) <= 1.0:
         raise ConfigError(f"algo.gamma={cfg['algo']['gamma']!r} is invalid; expected a number in [0, 1]")
+    if cfg.get("device", "cpu") != "cpu":
+        # nothing reads ``device`` yet: refusing beats silently training on the CPU anyway
+        raise ConfigError(f"device={cfg['device']!r} is invalid; allowed: cpu (training runs on the CPU)")
     if cfg["threads"] != "auto" and not (isinstance(cfg["threads"], int) and cfg["threads"] >= 1):
         raise ConfigError(f"threads={cfg['threads']!r} is invalid; expected 'auto' or an integer >= 1")
     if cfg["logger"]["backend"] not in BACKENDS:

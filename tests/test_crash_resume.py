@@ -152,3 +152,25 @@ def test_default_settings_are_deterministic_too(tmp_path):
         assert proc.returncode == 0, proc.stderr[-3000:]
         runs.append({k: v for k, v in _summary(tmp_path / name).items() if k not in NOT_REPRODUCIBLE})
     assert runs[0] == runs[1]
+
+
+def test_broken_newest_checkpoints_fall_back_to_the_last_good_one(reference, tmp_path):
+    """Truncated newest, garbled second newest and a half-written .tmp: resume names them and uses the third."""
+    import shutil
+
+    run_dir = tmp_path / "run"
+    shutil.copytree(reference, run_dir)
+    (run_dir / "summary.json").unlink()
+    ckpts = run_dir / "checkpoints"
+    assert sorted(p.name for p in ckpts.iterdir()) == [f"ckpt_{f:010d}.pt" for f in (400, 500, 600)]
+    newest, second = ckpts / f"ckpt_{600:010d}.pt", ckpts / f"ckpt_{500:010d}.pt"
+    newest.write_bytes(newest.read_bytes()[:4096])
+    second.write_bytes(random.Random(1).randbytes(second.stat().st_size))
+    (ckpts / "ckpt_0000000700.pt.tmp").write_bytes(b"half a checkpoint")
+    proc = run_train_subprocess([f"resume={run_dir}", f"hydra.run.dir={tmp_path / 'resume'}"], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = proc.stdout + proc.stderr
+    for broken in (newest, second):
+        assert f"checkpoint {broken} is truncated or corrupt" in out and "falling back" in out
+    assert "resuming" in out and "ckpt_0000000400.pt (400 frames)" in out
+    _assert_same_run(run_dir, reference)
