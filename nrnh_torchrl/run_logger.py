@@ -47,8 +47,29 @@ class MetricLogger:
             finish()
 
 
+def sweep_group() -> str | None:
+    """The wandb group of a Hydra multirun job: its sweep folder's last two parts (``<date>_<time>`` by default).
+
+    Every job of one ``-m`` sweep, on any launcher, gets the same name; None outside a multirun.
+    """
+    try:
+        from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
+
+        hydra_cfg = HydraConfig.get()
+    except (ImportError, ValueError):  # not inside a Hydra app
+        return None
+    if hydra_cfg.mode != RunMode.MULTIRUN:
+        return None
+    return "_".join(Path(str(hydra_cfg.sweep.dir)).parts[-2:])
+
+
 def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogger:
-    """Build the configured backend; wandb runs offline unless ``logger.mode=online``."""
+    """Build the configured backend; wandb runs offline unless ``logger.mode=online``.
+
+    wandb's group is ``logger.group``, or in a multirun the sweep's :func:`sweep_group`, so that one sweep's runs
+    sit together in the wandb UI; the derived group is written into ``logger_cfg`` (see below).
+    """
     backend = logger_cfg.get("backend", "none")
     if backend not in BACKENDS:
         raise ConfigError(f"logger.backend={backend!r} is not known; allowed: {', '.join(BACKENDS)}")
@@ -67,6 +88,10 @@ def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogg
     mode = logger_cfg.get("mode", "offline")
     if mode not in ("offline", "online", "disabled"):
         raise ConfigError(f"logger.mode={mode!r} is not known; allowed: offline, online, disabled")
+    group = logger_cfg.get("group") or sweep_group()
+    if group is not None and isinstance(logger_cfg, dict):  # the plain config of a run
+        # kept in the run's config, which checkpoints carry, so that a resumed run joins the same group
+        logger_cfg["group"] = str(group)
     os.environ.setdefault("WANDB_SILENT", "true")
     return MetricLogger(
         WandbLogger(
@@ -74,7 +99,7 @@ def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogg
             offline=mode == "offline",
             save_dir=str(run_dir),
             project=logger_cfg.get("project", "nrnh-torchrl"),
-            group=logger_cfg.get("group"),
+            group=None if group is None else str(group),
             mode=mode,
             log_env_packages=False,
         )
