@@ -6,6 +6,7 @@ checkpoint that fails to load is reported by file name and resume falls back to 
 
 from __future__ import annotations
 
+import copy
 import logging
 import os
 import re
@@ -84,6 +85,47 @@ class CheckpointManager:
             except CheckpointError as exc:
                 log.warning("%s; falling back to the previous checkpoint", exc)
         return None
+
+
+def compact_replay_state(replay: Any) -> dict:
+    """A replay buffer's ``state_dict()`` without the rows its storage has not filled yet.
+
+    LazyTensorStorage allocates all ``algo.buffer_size`` rows at the first write and torchrl saves every one: with
+    the default 1e6-transition SAC buffer a checkpoint weighed 270 MB after 200 frames. Only the first ``_len``
+    rows can be sampled, so those are all that is kept; :func:`expand_replay_state` pads them back.
+    """
+    state = replay.state_dict()
+    storage = state.get("_storage")
+    rows = storage.get("_storage") if isinstance(storage, dict) else None
+    n = storage.get("_len") if isinstance(storage, dict) else None
+    if not isinstance(rows, dict) or not isinstance(n, int) or not all(torch.is_tensor(t) for t in rows.values()):
+        return state  # another storage type: saved as torchrl gives it
+    # a shallow copy keeps the OrderedDict's _metadata (TensorDict's batch size), which loading needs
+    trimmed = copy.copy(rows)
+    for key, t in rows.items():
+        trimmed[key] = t[:n].clone()
+    storage["_storage"] = trimmed
+    return {"compact_replay": True, "state": state}
+
+
+def expand_replay_state(saved: dict, max_size: int) -> dict:
+    """Undo :func:`compact_replay_state` for a storage of ``max_size`` rows (a full state passes through)."""
+    if not saved.get("compact_replay"):
+        return saved
+    state = saved["state"]
+    storage = state["_storage"]
+    rows, n = storage["_storage"], storage["_len"]
+    if n > max_size:
+        raise ValueError(f"the saved replay holds {n} transitions, more than algo.buffer_size={max_size}")
+    padded = copy.copy(rows)
+    meta = getattr(rows, "_metadata", {}).get("")
+    if meta is not None:  # the batch size of the storage being filled, in case it differs from the saved one
+        padded._metadata = copy.deepcopy(rows._metadata)
+        padded._metadata[""]["batch_size"] = torch.Size([max_size])
+    for key, t in rows.items():
+        padded[key] = full = t.new_zeros((max_size, *t.shape[1:]))
+        full[:n] = t
+    return {**state, "_storage": {**storage, "_storage": padded}}
 
 
 def resolve_resume(target: str | os.PathLike) -> tuple[Path, Path, dict]:

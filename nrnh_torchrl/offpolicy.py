@@ -30,7 +30,7 @@ from torchrl.envs.utils import ExplorationType
 from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.checkpoint import CheckpointManager
+from nrnh_torchrl.checkpoint import CheckpointManager, compact_replay_state, expand_replay_state
 from nrnh_torchrl.envs import copy_obs_stats, gym_unwrapped, obs_normalizer
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
@@ -146,7 +146,7 @@ class OffPolicyPhase:
             "extra_modules": {k: m.state_dict() for k, m in self.parts.extra_modules.items()},
         }
         if self.cfg["train"]["save_replay_buffer"]:
-            state["replay"] = self.replay.state_dict()
+            state["replay"] = compact_replay_state(self.replay)
         return state
 
     def load_state_dict(self, state: dict) -> None:
@@ -160,7 +160,7 @@ class OffPolicyPhase:
         for key, module in self.parts.extra_modules.items():
             module.load_state_dict(state["extra_modules"][key])
         if state.get("replay") is not None:
-            self.replay.load_state_dict(state["replay"])
+            self.replay.load_state_dict(expand_replay_state(state["replay"], self.replay.storage.max_size))
         if state.get("env_rng") is not None:
             self._env_rng().bit_generator.state = state["env_rng"]
         set_rng_state(state["rng"])

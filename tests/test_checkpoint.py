@@ -37,3 +37,37 @@ def test_resume_errors_are_clear(tmp_path):
     torch.save({"hello": 1}, foreign)
     with pytest.raises(CheckpointError, match="not an nrnh-torchrl checkpoint"):
         load_checkpoint(foreign)
+
+
+def _buffer(size: int):
+    from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+    from torchrl.data.replay_buffers import RandomSampler
+
+    return TensorDictReplayBuffer(storage=LazyTensorStorage(size), sampler=RandomSampler(), batch_size=8)
+
+
+@pytest.mark.parametrize("stored", [30, 100, 250], ids=["part_filled", "exactly_full", "wrapped"])
+def test_compact_replay_round_trip(stored):
+    """Only the filled rows are saved; the restored buffer samples and continues writing like the original."""
+    from tensordict import TensorDict
+
+    from nrnh_torchrl.checkpoint import compact_replay_state, expand_replay_state
+
+    rb = _buffer(100)
+    data = TensorDict({"observation": torch.arange(stored * 3.0).reshape(stored, 3),
+                       ("next", "done"): torch.zeros(stored, 1, dtype=torch.bool)}, [stored])
+    rb.extend(data)
+    saved = compact_replay_state(rb)
+    assert saved["state"]["_storage"]["_storage"]["observation"].shape[0] == min(stored, 100)
+    copy = _buffer(100)
+    copy.load_state_dict(expand_replay_state(saved, 100))
+    assert len(copy) == len(rb)
+    more = TensorDict({"observation": -torch.ones(7, 3), ("next", "done"): torch.ones(7, 1, dtype=torch.bool)}, [7])
+    rb.extend(more)
+    copy.extend(more)
+    torch.manual_seed(0)
+    a = rb.sample()
+    torch.manual_seed(0)
+    b = copy.sample()
+    assert torch.equal(a["observation"], b["observation"]) and torch.equal(a["next", "done"], b["next", "done"])
+    assert torch.equal(rb.storage[: len(rb)]["observation"], copy.storage[: len(copy)]["observation"])

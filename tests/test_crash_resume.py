@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import os
 import random
+import shutil
 import signal
 import subprocess
 import sys
@@ -156,8 +157,6 @@ def test_default_settings_are_deterministic_too(tmp_path):
 
 def test_broken_newest_checkpoints_fall_back_to_the_last_good_one(reference, tmp_path):
     """Truncated newest, garbled second newest and a half-written .tmp: resume names them and uses the third."""
-    import shutil
-
     run_dir = tmp_path / "run"
     shutil.copytree(reference, run_dir)
     (run_dir / "summary.json").unlink()
@@ -174,3 +173,29 @@ def test_broken_newest_checkpoints_fall_back_to_the_last_good_one(reference, tmp
         assert f"checkpoint {broken} is truncated or corrupt" in out and "falling back" in out
     assert "resuming" in out and "ckpt_0000000400.pt (400 frames)" in out
     _assert_same_run(run_dir, reference)
+
+
+IN_PROCESS = [a for a in TINY if not a.startswith("logger")] + ["logger=none", "train.save_replay_buffer=true",
+                                                                 "+train.exact_resume=true"]
+
+
+@pytest.mark.parametrize("extra", [
+    ["algo=td3"],
+    ["algo=ddpg", "algo.buffer_size=60"],  # the replay buffer has wrapped by the 100-frame checkpoint
+    ["env=spherenav_stage3", "reward=spherenav_curriculum"],  # static boxes and moving cylinders
+], ids=["td3", "ddpg_wrapped_replay", "sac_moving_obstacles"])
+def test_exact_resume_in_process(extra, tmp_path):
+    """Resumed from its first checkpoint, a run ends exactly like the run that went on (exploration noise,
+    replay, obstacle motion); without exact_resume it would not (see the SIGKILL tests' negative check)."""
+    from nrnh_torchrl.checkpoint import CheckpointManager
+    from nrnh_torchrl.pipeline import run
+    from tests.conftest import compose_cfg
+
+    full = run(compose_cfg(IN_PROCESS + extra), run_dir=tmp_path / "full")
+    shutil.copytree(tmp_path / "full" / "checkpoints", tmp_path / "cut" / "checkpoints")
+    mgr = CheckpointManager(tmp_path / "cut")
+    for path in mgr.list()[1:]:
+        path.unlink()
+    assert [p.name for p in mgr.list()] == ["ckpt_0000000100.pt"]
+    resumed = run(compose_cfg([f"resume={tmp_path / 'cut'}"]))
+    assert {k: resumed[k] for k in COMPARED} == {k: full[k] for k in COMPARED}

@@ -81,9 +81,13 @@ def test_checkpoint_carries_everything_and_optional_replay(tiny, tmp_path):
 
     from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 
+    from nrnh_torchrl.checkpoint import expand_replay_state
+
     rb = TensorDictReplayBuffer(storage=LazyTensorStorage(5000))
-    rb.load_state_dict(state["replay"])
+    rb.load_state_dict(expand_replay_state(state["replay"], 5000))
     assert len(rb) == 200
+    # only the 200 filled rows of the 5000 are saved
+    assert state["replay"]["state"]["_storage"]["_storage"]["observation"].shape[0] == 200
 
 
 def test_dqn_trains_on_the_car_env_and_sac_is_refused(tiny, tmp_path):
