@@ -199,3 +199,15 @@ def test_exact_resume_in_process(extra, tmp_path):
     assert [p.name for p in mgr.list()] == ["ckpt_0000000100.pt"]
     resumed = run(compose_cfg([f"resume={tmp_path / 'cut'}"]))
     assert {k: resumed[k] for k in COMPARED} == {k: full[k] for k in COMPARED}
+
+
+def test_killed_after_the_final_checkpoint_does_not_evaluate_twice(tmp_path):
+    """The last checkpoint carries the final evaluation; resuming from it only rewrites summary.json."""
+    from nrnh_torchrl.pipeline import run
+    from tests.conftest import compose_cfg
+
+    full = run(compose_cfg(IN_PROCESS + ["train.total_frames=200"]), run_dir=tmp_path)
+    (tmp_path / "summary.json").unlink()
+    resumed = run(compose_cfg([f"resume={tmp_path}"]))
+    assert resumed["eval_history"] == full["eval_history"] and len(full["eval_history"]) == 2
+    assert resumed["eval"] == full["eval"] and resumed["checkpoints"] == full["checkpoints"]
