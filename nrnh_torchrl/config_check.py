@@ -78,7 +78,8 @@ def check_config(cfg: Mapping) -> None:
         value = _get(cfg, key)
         if not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid; expected {allowed}")
-    exact = cfg["train"].get("exact_resume", False)  # optional key (``+train.exact_resume=true``)
+    # optional key: ``++train.exact_resume=true`` until conf/train.yaml lists it
+    exact = cfg["train"].get("exact_resume", False)
     if not isinstance(exact, bool):
         raise ConfigError(f"train.exact_resume={exact!r} is invalid; expected true or false")
     if exact and not cfg["train"]["save_replay_buffer"]:

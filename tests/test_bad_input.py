@@ -34,8 +34,8 @@ CONFIG_CASES = [
     ("zero_width_hidden", QUIET + ["algo.hidden_sizes=[32,0]"], "algo.hidden_sizes=[32, 0] is invalid"),
     ("string_utd", QUIET + ["train.utd_ratio=fast"], "train.utd_ratio='fast' is invalid; expected a number > 0.0"),
     ("gpu_device", QUIET + ["device=cuda"], "device='cuda' is invalid; allowed: cpu"),
-    ("exact_resume_not_bool", QUIET + ["+train.exact_resume=maybe"], "train.exact_resume='maybe' is invalid"),
-    ("exact_resume_without_replay", QUIET + ["+train.exact_resume=true"],
+    ("exact_resume_not_bool", QUIET + ["++train.exact_resume=maybe"], "train.exact_resume='maybe' is invalid"),
+    ("exact_resume_without_replay", QUIET + ["++train.exact_resume=true"],
      "train.exact_resume=true needs train.save_replay_buffer=true"),
     ("unknown_backend", QUIET + ["logger.backend=mlflow"], "logger.backend='mlflow' is not known; allowed: wandb"),
     # env parameters reach the simulator's own validation and come back naming the env

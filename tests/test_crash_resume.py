@@ -31,7 +31,7 @@ RUN = [a for a in TINY if not a.startswith(("logger", "train.total_frames"))] + 
     f"train.total_frames={FRAMES}",
     f"train.checkpoint_every_frames={EVERY}",
     "train.save_replay_buffer=true",
-    "+train.exact_resume=true",
+    "++train.exact_resume=true",
 ]
 COMPARED = ("frames", "episodes", "updates", "checkpoints", "eval", "eval_history")
 # fields of summary.json that differ between two identical runs by nature
@@ -176,7 +176,7 @@ def test_broken_newest_checkpoints_fall_back_to_the_last_good_one(reference, tmp
 
 
 IN_PROCESS = [a for a in TINY if not a.startswith("logger")] + ["logger=none", "train.save_replay_buffer=true",
-                                                                 "+train.exact_resume=true"]
+                                                                 "++train.exact_resume=true"]
 
 
 @pytest.mark.parametrize("extra", [
