@@ -33,6 +33,9 @@ train:
   utd_ratio: 1.0
   checkpoint_every_frames: 5000
   save_replay_buffer: false
+  # bit-identical resume: also end the episode at every checkpoint, as a resumed run must (needs
+  # save_replay_buffer=true); false = resume continues close to, not exactly like, an uninterrupted run
+  exact_resume: false
   keep_checkpoints: 3
   progress_bar: true
 

@@ -30,6 +30,18 @@ def hydra_run_dir() -> Path:
         return path
 
 
+def _warn_ignored_overrides() -> None:
+    """A resumed run uses its checkpoint's config: say which command-line overrides that leaves unused."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        task = [o for o in HydraConfig.get().overrides.task if not o.startswith("resume=")]
+    except ValueError:
+        return
+    if task:
+        log.warning("resume uses the checkpoint's config; these overrides are ignored: %s", " ".join(task))
+
+
 def run(cfg: DictConfig, run_dir: Path | None = None) -> dict:
     """Train (or resume) one run and return its summary (also written to ``<run dir>/summary.json``)."""
     resume = None
@@ -38,6 +50,7 @@ def run(cfg: DictConfig, run_dir: Path | None = None) -> dict:
         plain = dict(state["config"])
         plain["resume"] = str(cfg.resume)
         resume = {"path": ckpt_path, "state": state}
+        _warn_ignored_overrides()
         log.info("resuming %s from %s (%d frames)", run_dir, ckpt_path, state["progress"]["frames"])
     else:
         run_dir = Path(run_dir) if run_dir is not None else hydra_run_dir()

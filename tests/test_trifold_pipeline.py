@@ -85,7 +85,8 @@ def test_usl_starts_from_the_ssl_weights_with_a_fresh_real_actor():
     try:
         nets = build_twin_nets(env.action_spec, [16, 16], env.fake_tensordict())
         pipe = plain["pipeline"]
-        phase_parts("ssl", {**pipe["ssl"], "actions": plain["env"]["params"]["actions"]}, nets, plain["algo"], env, "collision_case", False)
+        ssl = {**pipe["ssl"], "actions": plain["env"]["params"]["actions"]}
+        phase_parts("ssl", ssl, nets, plain["algo"], env, "collision_case", False)
         before = {k: _params(m) for k, m in nets.modules().items()}
         parts = phase_parts("usl", pipe["usl"], nets, plain["algo"], env, "collision_case", True)
         for name in ("actor", "critic", "real_critic"):

@@ -17,7 +17,7 @@ from torchrl.envs import TransformedEnv
 
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.checkpoint import CKPT_DIR, CheckpointManager, load_checkpoint
+from nrnh_torchrl.checkpoint import CKPT_DIR, CheckpointManager, load_checkpoint, one_line
 from nrnh_torchrl.envs import make_env, make_gym_env, obs_normalizer, reward_term_names
 from nrnh_torchrl.errors import CheckpointError, ConfigError
 from nrnh_torchrl.learner import Learner
@@ -123,6 +123,7 @@ def restore_agent(ckpt: LoadedCheckpoint, env_cfg: Mapping, seed: int, freeze_ob
     except BaseException as exc:
         env.close()
         if isinstance(exc, RuntimeError | KeyError | ValueError) and not isinstance(exc, ConfigError | CheckpointError):
-            raise CheckpointError(f"checkpoint {ckpt.path} does not load into its own algorithm config: {exc}") from exc
+            raise CheckpointError(f"checkpoint {ckpt.path} does not load into its own algorithm config: "
+                                  f"{one_line(exc)}") from exc
         raise
     return RestoredAgent(env, parts, learner, reward_term_names(env))
