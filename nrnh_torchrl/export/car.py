@@ -60,8 +60,9 @@ def mlp_from_state_dict(state: dict) -> nn.Sequential:
 
 
 def load_actor(path: str | Path) -> nn.Module:
-    """``actor=``: a torch-saved ``nn.Module``, a state dict (optionally under ``state_dict``) of a ReLU MLP, or an
-    off-policy car checkpoint / run folder (SAC, TD3, DDPG: its deployed policy, observation statistics folded in)."""
+    """``actor=``: a torch-saved ``nn.Module``, a state dict (optionally under ``state_dict``) of a ReLU MLP, a
+    tri-fold phase checkpoint (``<run dir>/phases/<n>_<phase>.pt``: its actor), or an off-policy car checkpoint /
+    run folder (SAC, TD3, DDPG: its deployed policy, observation statistics folded in)."""
     from nrnh_torchrl.export.policy import load_policy
 
     path = Path(path).expanduser()
@@ -77,6 +78,8 @@ def load_actor(path: str | Path) -> nn.Module:
         return obj.eval()
     if isinstance(obj, dict) and "learner" in obj and "config" in obj:
         return _policy_module(load_policy(path))
+    if isinstance(obj, dict) and isinstance(obj.get("nets"), dict):  # a tri-fold phase checkpoint
+        obj = obj["nets"]["actor"]
     if isinstance(obj, dict):
         try:
             return mlp_from_state_dict(obj.get("state_dict", obj))
