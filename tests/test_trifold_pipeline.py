@@ -28,6 +28,7 @@ TINY_TRIFOLD = [
     "pipeline.usl.budget.steps=15",
     "pipeline.drl.budget.episodes=2",
     "eval.episodes=2",
+    "pipeline.phase_eval_episodes=2",
     "algo.hidden_sizes=[16,16]",
     "env.params.max_steps=8",
 ]
@@ -172,8 +173,8 @@ def test_cnn2_in_the_loop_with_a_given_model_and_resume_skips_finished_phases(tm
     atomic_save(model_record(cnn2, "cnn2", {"input_size": [150, 150], "n_classes": 4}, [150, 150]),
                 tmp_path / "models/cnn2.pt")
     args = [a for a in TINY_TRIFOLD if "cnn2_in_loop" not in a] + [
-        "pipeline.perception.models_dir=models", "pipeline.phases=[ssl,drl]", "hydra.run.dir=outputs/c"]
-    first = trifold_job(compose_cfg(args))
+        "pipeline.perception.models_dir=models", "pipeline.phases=[ssl,drl]"]
+    first = trifold_job(compose_cfg(args), run_dir=tmp_path / "outputs/c")
     assert first["perception"]["cnn2_in_loop"] and first["phases"] == ["ssl", "drl"]
     (tmp_path / "outputs/c/phases/2_drl.pt").unlink()  # as if killed during the DRL phase
     resumed = trifold_job(compose_cfg(["resume=outputs/c"]))
