@@ -26,9 +26,15 @@ def train_job(cfg: DictConfig) -> dict:
 def job_name(cfg: DictConfig) -> str:
     """``job``, with ``auto`` meaning the tri-fold pipeline on the car envs and one training run elsewhere."""
     job = cfg.get("job", "train")
-    if job == "auto":
-        return "trifold" if cfg.env.get("family") == "car" else "train"
-    return job
+    if job != "auto":
+        return job
+    if cfg.get("resume"):  # a resumed run is whatever its folder holds, whatever the defaults now say
+        from pathlib import Path
+
+        path = Path(str(cfg.resume)).expanduser()
+        run_dir = path if path.is_dir() else path.parent.parent
+        return "trifold" if (run_dir / "trifold_config.json").is_file() else "train"
+    return "trifold" if cfg.env.get("family") == "car" else "train"
 
 
 def run_job(cfg: DictConfig) -> object:

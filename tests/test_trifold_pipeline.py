@@ -51,6 +51,14 @@ def test_defaults_select_the_trifold_pipeline_on_the_car_and_a_training_run_else
     assert compose_cfg(["env=ur3_reach"]).algo.name == "q_learning"
 
 
+def test_resume_picks_the_job_of_the_run_folder(tmp_path):
+    (tmp_path / "sphere").mkdir()
+    (tmp_path / "car").mkdir()
+    (tmp_path / "car" / "trifold_config.json").write_text("{}")
+    assert job_name(compose_cfg([f"resume={tmp_path / 'sphere'}"])) == "train"
+    assert job_name(compose_cfg([f"resume={tmp_path / 'car'}"])) == "trifold"
+
+
 def test_phase_and_order_overrides_compose():
     usl = compose_cfg(["phase=usl", "env=dynamic"])
     assert job_name(usl) == "trifold" and list(usl.pipeline.phases) == ["usl"] and usl.pipeline.require_init
