@@ -1,23 +1,29 @@
 """Update throughput of our SAC/TD3/DDPG learners versus plain-PyTorch updates of the same maths.
 
 Same sizes as the facts note: 31-dim observation, 2-dim action, 256x256 ReLU MLPs, batch 256, twin Q
-(SAC/TD3). Both sides sample a batch from a 100k-transition buffer and do one full update (critic,
-actor, temperature, soft target update; TD3 with policy delay 2). Repeats are interleaved so machine
-noise hits both sides alike; the printed ratio is ours / plain (higher is better).
+(SAC/TD3). Every contestant samples a batch from a 100k-transition buffer and does one full update (critic,
+actor, temperature, soft target update; TD3 with policy delay 2). Contestants: ours (the learner as
+training uses it), "before" (the learner before issue 7: torchrl's loss modules called as they are, foreach
+Adam, torchrl's SoftUpdate), plain PyTorch, and with ``--sb3`` Stable-Baselines3 (``pip install -e .[bench]``;
+its ``train(gradient_steps=n)`` runs n updates in one call, which favours it). Repeats are interleaved so
+machine noise hits all alike; ratios are ours / other from the same run (higher is better).
 
-    python benchmarks/update_throughput.py [--threads 1 2] [--updates 300] [--repeats 3]
+    python benchmarks/update_throughput.py [--algos sac td3 ddpg] [--threads 1 2] [--updates 300]
+                                           [--repeats 3] [--sb3]
 """
 
 from __future__ import annotations
 
 import argparse
 import copy
+import os
 import statistics
 import time
 
 import torch
 from omegaconf import OmegaConf
 from torch import nn
+from torchrl.objectives import SoftUpdate
 
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.envs import make_env
@@ -130,18 +136,82 @@ class PlainTD3:
             soft_update(self.actor_t, self.actor, 0.005)
 
 
+class PlainDDPG:
+    """Textbook DDPG update in plain PyTorch (one critic, target actor and critic)."""
+
+    def __init__(self) -> None:
+        self.actor = nn.Sequential(mlp(OBS, ACT), nn.Tanh())
+        self.actor_t = copy.deepcopy(self.actor)
+        self.q = mlp(OBS + ACT, 1)
+        self.q_t = copy.deepcopy(self.q)
+        self.opt_a = torch.optim.Adam(self.actor.parameters(), 3e-4, foreach=True)
+        self.opt_q = torch.optim.Adam(self.q.parameters(), 3e-4, foreach=True)
+
+    def update(self, buf: Buffer) -> None:
+        obs, act, rew, nobs, done = buf.sample()
+        with torch.no_grad():
+            y = rew + 0.99 * (1 - done) * self.q_t(torch.cat([nobs, self.actor_t(nobs)], -1))
+        loss_q = nn.functional.mse_loss(self.q(torch.cat([obs, act], -1)), y)
+        loss_a = -self.q(torch.cat([obs, self.actor(obs)], -1)).mean()
+        self.opt_q.zero_grad()
+        self.opt_a.zero_grad()
+        loss_q.backward(inputs=list(self.q.parameters()))
+        loss_a.backward(inputs=list(self.actor.parameters()))
+        self.opt_q.step()
+        self.opt_a.step()
+        soft_update(self.q_t, self.q, 0.005)
+        soft_update(self.actor_t, self.actor, 0.005)
+
+
+class SB3:
+    """Stable-Baselines3's own update (``model.train``) on a replay buffer filled with the same kind of data."""
+
+    def __init__(self, algo: str) -> None:
+        import gymnasium as gym
+        import numpy as np
+        import stable_baselines3 as sb3
+        from stable_baselines3.common.logger import configure
+
+        class Dummy(gym.Env):
+            observation_space = gym.spaces.Box(-np.inf, np.inf, (OBS,), np.float32)
+            action_space = gym.spaces.Box(-1.0, 1.0, (ACT,), np.float32)
+
+        cls = {"sac": sb3.SAC, "td3": sb3.TD3, "ddpg": sb3.DDPG}[algo]
+        kwargs = {"policy_kwargs": {"net_arch": [HIDDEN, HIDDEN]}, "buffer_size": BUFFER, "batch_size": BATCH,
+                  "learning_starts": 0, "device": "cpu"}
+        self.model = cls("MlpPolicy", Dummy(), **kwargs)
+        self.model.set_logger(configure(None, []))
+        rb, g = self.model.replay_buffer, np.random.default_rng(0)
+        rb.observations[:] = g.standard_normal(rb.observations.shape, dtype=np.float32)
+        rb.next_observations[:] = g.standard_normal(rb.next_observations.shape, dtype=np.float32)
+        rb.actions[:] = g.uniform(-1, 1, rb.actions.shape).astype(np.float32)
+        rb.rewards[:] = g.standard_normal(rb.rewards.shape, dtype=np.float32)
+        rb.dones[:] = g.random(rb.dones.shape) < 0.01
+        rb.full, rb.pos = True, 0
+
+    def run(self, n: int) -> None:
+        self.model.train(gradient_steps=n, batch_size=BATCH)
+
+
 class Ours:
     """Our registry-built learner sampling from a torchrl TensorDictReplayBuffer."""
 
-    def __init__(self, algo: str) -> None:
+    def __init__(self, algo: str, before: bool = False) -> None:
         from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 
         env_cfg = OmegaConf.to_container(OmegaConf.load("conf/env/spherenav_stage1.yaml"))
         algo_cfg = OmegaConf.to_container(OmegaConf.load(f"conf/algo/{algo}.yaml"))
         algo_cfg["batch_size"] = BATCH
+        algo_cfg["fast_losses"] = not before
         env = make_env(env_cfg, None, 0, None)
         assert env.observation_spec["observation"].shape[-1] == OBS
-        self.learner = Learner(build_algorithm(algo_cfg, env))
+        parts = build_algorithm(algo_cfg, env)
+        if before:  # the learner as it was before issue 7: torchrl's losses, foreach Adam, torchrl's SoftUpdate
+            for g in parts.groups.values():
+                group = g.optimizer.param_groups[0]
+                g.optimizer = torch.optim.Adam(group["params"], lr=group["lr"], foreach=True)
+            parts.target_updater = SoftUpdate(parts.loss, tau=float(algo_cfg["tau"]))
+        self.learner = Learner(parts)
         td = env.fake_tensordict().expand(BUFFER).clone()
         td["observation"] = torch.randn(BUFFER, OBS)
         td["next", "observation"] = torch.randn(BUFFER, OBS)
@@ -155,10 +225,17 @@ class Ours:
         env.close()
 
     def update(self, _buf: Buffer) -> None:
-        self.learner.update(self.rb.sample())
+        # report=False as in the training loop, which converts only the losses it logs
+        self.learner.update(self.rb.sample(), report=False)
 
 
 def rate(model: object, buf: Buffer, n: int) -> float:
+    """Updates per second over ``n`` updates, after 10 warm-up updates."""
+    if isinstance(model, SB3):
+        model.run(10)
+        t = time.perf_counter()
+        model.run(n)
+        return n / (time.perf_counter() - t)
     for _ in range(10):
         model.update(buf)
     t = time.perf_counter()
@@ -172,22 +249,33 @@ def main() -> None:
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--updates", type=int, default=300)
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--algos", nargs="+", default=["sac", "td3"])
+    ap.add_argument("--algos", nargs="+", default=["sac", "td3", "ddpg"])
+    ap.add_argument("--sb3", action="store_true", help="also time Stable-Baselines3 (pip install -e .[bench])")
     args = ap.parse_args()
     torch.manual_seed(0)
     buf = Buffer()
-    plain = {"sac": PlainSAC, "td3": PlainTD3}
-    print(f"{'algo':<6}{'threads':>8}{'ours upd/s':>12}{'plain upd/s':>13}{'ratio':>8}")
+    plain = {"sac": PlainSAC, "td3": PlainTD3, "ddpg": PlainDDPG}
+    print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
+    sb3_cols = "| SB3 upd/s | ours/SB3 " if args.sb3 else ""
+    print(f"| algo | threads | ours upd/s | before upd/s | plain upd/s {sb3_cols}| ours/plain "
+          f"| before/plain |")
+    print("|---|---|---|---|---|" + ("---|---|" if args.sb3 else "") + "---|---|")
     for algo in args.algos:
         for threads in args.threads:
             torch.set_num_threads(threads)
-            ours, base = Ours(algo), plain[algo]()
-            r_ours, r_base = [], []
-            for _ in range(args.repeats):
-                r_ours.append(rate(ours, buf, args.updates))
-                r_base.append(rate(base, buf, args.updates))
-            o, b = statistics.median(r_ours), statistics.median(r_base)
-            print(f"{algo:<6}{threads:>8}{o:>12.1f}{b:>13.1f}{o / b:>8.2f}", flush=True)
+            models = {"ours": Ours(algo), "before": Ours(algo, before=True), "plain": plain[algo]()}
+            if args.sb3:
+                models["sb3"] = SB3(algo)
+            torch.set_num_threads(threads)  # in case a library changed it while building
+            rates: dict[str, list[float]] = {k: [] for k in models}
+            for _ in range(args.repeats):  # interleaved: drifting load hits every contestant alike
+                for name, model in models.items():
+                    rates[name].append(rate(model, buf, args.updates))
+            med = {k: statistics.median(v) for k, v in rates.items()}
+            sb3_vals = f"| {med['sb3']:.1f} | {med['ours'] / med['sb3']:.2f} " if args.sb3 else ""
+            print(f"| {algo} | {threads} | {med['ours']:.1f} | {med['before']:.1f} | {med['plain']:.1f} {sb3_vals}"
+                  f"| {med['ours'] / med['plain']:.2f} | {med['before'] / med['plain']:.2f} |", flush=True)
+    print(f"load average (1, 5, 15 min) at end: {os.getloadavg()}")
 
 
 if __name__ == "__main__":

@@ -246,8 +246,10 @@ class OffPolicyPhase:
                 self._record_episodes(finished_episodes(batch, self.term_names))
                 self._store(batch)
                 if p.frames >= int(tr["init_random_frames"]):
-                    for _ in range(self._updates_for(n)):
-                        last_losses = self.learner.update(self.replay.sample())
+                    n_updates = self._updates_for(n)
+                    for i in range(n_updates):  # only the last update's losses can be logged: convert only those
+                        reported = self.learner.update(self.replay.sample(), report=i == n_updates - 1)
+                        last_losses = reported or last_losses
                 if self.parts.on_batch is not None:
                     self.parts.on_batch(p.frames)
                 if p.frames >= next_log:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
 
 import torch
@@ -40,8 +40,35 @@ class AlgorithmParts:
     extra_replay_keys: tuple = ()
     # modules whose state a checkpoint must carry besides the loss (e.g. an annealed exploration module)
     extra_modules: dict = field(default_factory=dict)
+    # (batch, due loss keys) -> loss entries: the same maths as ``loss`` on plain tensors, computing only the
+    # entries whose group steps this update (algorithms/fast_losses.py); None = call ``loss`` itself
+    fast_losses: Callable[[TensorDictBase, Collection[str]], dict[str, torch.Tensor]] | None = None
 
 
 def adam(params: object, lr: float) -> torch.optim.Adam:
-    """Adam; foreach kernels are the fastest choice on CPU here."""
-    return torch.optim.Adam(params, lr=float(lr), foreach=True)
+    """Adam with the fused kernel: about 2x faster than foreach per step on these CPUs (issue 7)."""
+    return torch.optim.Adam(params, lr=float(lr), fused=True)
+
+
+class FastSoftUpdate(SoftUpdate):
+    """torchrl's SoftUpdate as one ``_foreach_lerp_`` over cached tensor lists (same maths, less bookkeeping).
+
+    The lists hold the loss module's own parameter and target tensors; loading a checkpoint copies into those
+    tensors in place, so the cache stays valid.
+    """
+
+    _pairs: tuple[list[torch.Tensor], list[torch.Tensor]] | None = None
+
+    @torch.no_grad()
+    def step(self) -> None:
+        if self._pairs is None:
+            if not self.initialized:
+                raise RuntimeError("FastSoftUpdate must be initialized before step()")
+            sources, targets = [], []
+            for key, params in self._sources.items():
+                target = self._targets.get(f"target_{key}")
+                for leaf in params.keys(True, True):
+                    sources.append(params.get(leaf).data)
+                    targets.append(target.get(leaf).data)
+            self._pairs = (targets, sources)
+        torch._foreach_lerp_(*self._pairs, 1 - self.eps)

@@ -8,9 +8,10 @@ from tensordict.nn import TensorDictModuleBase, TensorDictSequential
 from torchrl.data import TensorSpec
 from torchrl.envs import EnvBase
 from torchrl.modules import AdditiveGaussianModule
-from torchrl.objectives import LossModule, SoftUpdate
+from torchrl.objectives import LossModule
 
-from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
+from nrnh_torchrl.algorithms.base import AlgorithmParts, FastSoftUpdate, OptimGroup, adam
+from nrnh_torchrl.algorithms.fast_losses import LossFn
 
 
 def gaussian_exploration(actor: TensorDictModuleBase, spec: TensorSpec, sigma: float) -> TensorDictSequential:
@@ -27,6 +28,7 @@ def deterministic_policy_parts(
     critic_params: object,
     critic_loss_key: str,
     delay: int = 1,
+    fast_losses: LossFn | None = None,
 ) -> AlgorithmParts:
     """Parts shared by DDPG and TD3: Gaussian exploration, actor and critic Adam groups, soft targets.
 
@@ -42,6 +44,7 @@ def deterministic_policy_parts(
         explore_policy=gaussian_exploration(actor, env.action_spec, cfg["exploration_sigma"]),
         eval_policy=actor,
         groups=groups,
-        target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
+        target_updater=FastSoftUpdate(loss, tau=float(cfg["tau"])),
         target_every=delay,
+        fast_losses=fast_losses if cfg.get("fast_losses", True) else None,
     )

@@ -5,9 +5,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from torchrl.envs import EnvBase
-from torchrl.objectives import SACLoss, SoftUpdate, ValueEstimators
+from torchrl.objectives import SACLoss, ValueEstimators
 
-from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
+from nrnh_torchrl.algorithms.base import AlgorithmParts, FastSoftUpdate, OptimGroup, adam
+from nrnh_torchrl.algorithms.fast_losses import sac_losses
 from nrnh_torchrl.algorithms.registry import ALGORITHMS
 from nrnh_torchrl.models.actor_critic import materialize, q_critic, tanh_gaussian_actor, tanh_gaussian_mode
 
@@ -39,7 +40,8 @@ def build_sac(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
         explore_policy=actor,
         eval_policy=tanh_gaussian_mode(actor, env.action_spec),
         groups=groups,
-        target_updater=SoftUpdate(loss, tau=float(cfg["tau"])),
+        target_updater=FastSoftUpdate(loss, tau=float(cfg["tau"])),
+        fast_losses=sac_losses(loss) if cfg.get("fast_losses", True) else None,
     )
 
 

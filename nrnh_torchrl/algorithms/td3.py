@@ -9,6 +9,7 @@ from torchrl.objectives import TD3Loss, ValueEstimators
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.algorithms.exploration import deterministic_policy_parts
+from nrnh_torchrl.algorithms.fast_losses import td3_losses
 from nrnh_torchrl.algorithms.registry import ALGORITHMS
 from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize, q_critic
 
@@ -30,7 +31,8 @@ def build_td3(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
     )
     loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))
     critic_params = loss.qvalue_network_params.values(True, True)
-    return deterministic_policy_parts(cfg, env, actor, loss, critic_params, "loss_qvalue", int(cfg["policy_delay"]))
+    return deterministic_policy_parts(cfg, env, actor, loss, critic_params, "loss_qvalue", int(cfg["policy_delay"]),
+                                      fast_losses=td3_losses(loss))
 
 
 build_td3.action_spaces = ("continuous",)

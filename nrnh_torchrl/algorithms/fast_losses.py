@@ -1,0 +1,222 @@
+"""Tensor-level forward passes for torchrl's SAC, TD3 and DDPG losses (issue 7: learner speed).
+
+torchrl's loss modules rebuild TensorDicts and swap parameters into modules (``to_module``) several times per
+call; for 256x256 MLPs on a 2-core CPU that bookkeeping cost about a third of an update. The functions here
+compute the same maths (same terms, same reductions, same random draws in the same order) directly on the
+loss module's own parameter tensors, so optimisers, soft target updates and checkpoints are untouched. Twin
+critics are evaluated as one batched matmul over their stacked parameters.
+
+Only the losses whose optimiser group is due are computed: TD3's actor loss is skipped on the updates where
+the policy delay keeps the actor still (torchrl computes and discards it), which changes nothing since its
+gradient was never used. ``tests/test_fast_losses.py`` checks every value and gradient against torchrl's.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Collection
+
+import torch
+import torch.nn.functional as F
+from tensordict import TensorDictBase
+from torch import Tensor, nn
+from torch.distributions.utils import _standard_normal
+from torchrl.modules import MLP, TanhNormal
+from torchrl.modules.distributions.utils import safetanh_noeps
+from torchrl.objectives import DDPGLoss, LossModule, SACLoss, TD3Loss
+from torchrl.objectives.utils import distance_loss
+from torchrl.objectives.value import TD0Estimator
+
+Layers = list[tuple[Tensor, Tensor]]
+# (batch, names of the loss entries that are due) -> loss entries
+LossFn = Callable[[TensorDictBase, Collection[str]], dict[str, Tensor]]
+
+
+def _layers(params: TensorDictBase) -> Layers:
+    """(weight, bias) of each Linear of a torchrl ``MLP``, read from its parameter TensorDict, in order."""
+    keys = sorted((k for k in params.keys() if "weight" in params.get(k).keys()), key=int)
+    return [(params.get(k).get("weight"), params.get(k).get("bias")) for k in keys]
+
+
+def _critic(params: TensorDictBase) -> Layers:
+    """Layers of a ``ValueOperator(MLP)`` (single or stacked) from its parameter TensorDict."""
+    return _layers(params.get("module"))
+
+
+def _mlp(layers: Layers, x: Tensor) -> Tensor:
+    """ReLU MLP (no activation after the last layer), as :func:`nrnh_torchrl.models.actor_critic.relu_mlp`."""
+    last = len(layers) - 1
+    for i, (w, b) in enumerate(layers):
+        x = F.linear(x, w, b)
+        if i < last:
+            x = torch.relu(x)
+    return x
+
+
+def _mlp_stack(layers: Layers, x: Tensor) -> Tensor:
+    """N stacked ReLU MLPs (weights [N, out, in]) on a shared input [B, in] -> [N, B, out], one bmm per layer."""
+    last = len(layers) - 1
+    h = x.expand(layers[0][0].shape[0], *x.shape)
+    for i, (w, b) in enumerate(layers):
+        h = torch.baddbmm(b.unsqueeze(-2), h, w.transpose(-1, -2))
+        if i < last:
+            h = torch.relu(h)
+    return h
+
+
+def _is_relu_mlp(module: nn.Module) -> bool:
+    """True for the torchrl MLPs our builders make: Linear/ReLU alternating, Linear last."""
+    if not isinstance(module, MLP):
+        return False
+    kinds = [type(m) for m in module]
+    return kinds == [nn.Linear if i % 2 == 0 else nn.ReLU for i in range(len(kinds))] and len(kinds) % 2 == 1
+
+
+def _td0_target(batch: TensorDictBase, next_value: Tensor, gamma: Tensor) -> Tensor:
+    """r + γ (1 − terminated) V(s'), as torchrl's TD(0) estimator (which bootstraps through truncation)."""
+    nxt = batch.get("next")
+    not_terminated = (~nxt.get("terminated")).int()
+    return (nxt.get("reward") + gamma * not_terminated * next_value).squeeze(-1)
+
+
+def _normal_log_prob(u: Tensor, loc: Tensor, scale: Tensor) -> Tensor:
+    """torch.distributions.Normal.log_prob, elementwise."""
+    return -((u - loc) ** 2) / (2 * scale**2) - scale.log() - math.log(math.sqrt(2 * math.pi))
+
+
+def _detached(layers: Layers) -> Layers:
+    return [(w.detach(), b.detach()) for w, b in layers]
+
+
+def _check_plain(loss: LossModule) -> bool:
+    """The fast paths assume mean reduction, TD(0) targets and no priority weights (uniform replay)."""
+    return loss.reduction == "mean" and isinstance(loss._value_estimator, TD0Estimator)
+
+
+def sac_losses(loss: SACLoss) -> LossFn | None:
+    """Fast SAC v2 (no value net) losses; ``None`` when the loss is configured beyond what this covers."""
+    actor_td = loss.actor_network.module[0]
+    net = actor_td.module
+    if loss._version != 2 or not _check_plain(loss) or loss.skip_done_states or not _is_relu_mlp(net[0]):
+        return None
+    if actor_td.in_keys != ["observation"] or loss.qvalue_network.in_keys != ["observation", "action"]:
+        return None
+    extractor = net[1]
+    dist_kwargs = dict(loss.actor_network.module[1].distribution_kwargs)
+    low, high = dist_kwargs.get("low", -1.0), dist_kwargs.get("high", 1.0)
+    trivial = bool((torch.as_tensor(low) == -1).all() and (torch.as_tensor(high) == 1).all())
+    actor_layers = _layers(loss.actor_network_params.get(("module", "0", "module", "0")))
+    q_layers, q_target = _critic(loss.qvalue_network_params), _critic(loss.target_qvalue_network_params)
+
+    def policy(obs: Tensor) -> tuple[Tensor, Tensor]:
+        """A reparameterised TanhNormal draw and its log-probability (TanhNormal.rsample_and_log_prob's maths)."""
+        loc, scale = extractor(_mlp(actor_layers, obs))
+        if not trivial:
+            return TanhNormal(loc, scale, **dist_kwargs).rsample_and_log_prob()
+        u = loc + _standard_normal(loc.shape, dtype=loc.dtype, device=loc.device) * scale  # Normal.rsample
+        log_det = 2.0 * (math.log(2.0) - u - F.softplus(-2.0 * u))  # TanhTransform.log_abs_det_jacobian
+        return safetanh_noeps(u), _normal_log_prob(u, loc, scale).sum(-1) - log_det.sum(-1)
+
+    def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
+        obs, nxt = batch.get("observation"), batch.get("next")
+        alpha = loss._alpha
+        out: dict[str, Tensor] = {}
+        # torchrl order: the critic's target draw first, then the actor's draw (same RNG stream)
+        if "loss_qvalue" in due:
+            with torch.no_grad():
+                next_obs = nxt.get("observation")
+                next_action, next_log_prob = policy(next_obs)
+                q_next = _mlp_stack(q_target, torch.cat([next_obs, next_action], -1))
+                next_value = (q_next - alpha * next_log_prob.unsqueeze(-1)).min(0)[0]
+                target = _td0_target(batch, next_value, loss.value_estimator.gamma)
+            q = _mlp_stack(q_layers, torch.cat([obs, batch.get("action")], -1)).squeeze(-1)
+            out["loss_qvalue"] = distance_loss(q, target.expand_as(q), loss.loss_function).sum(0).mean()
+        if "loss_actor" in due or "loss_alpha" in due:
+            action, log_prob = policy(obs)
+            q_pi = _mlp_stack(_detached(q_layers), torch.cat([obs, action], -1))
+            out["loss_actor"] = (alpha * log_prob - q_pi.min(0)[0].squeeze(-1)).mean()
+            log_prob = log_prob.detach()
+            out["loss_alpha"] = (-loss.log_alpha * (log_prob + loss.target_entropy)).mean()
+            out["alpha"] = alpha
+            out["entropy"] = -log_prob.mean()
+        return out
+
+    return compute
+
+
+def _deterministic_actor(loss: TD3Loss | DDPGLoss) -> Callable[[Layers, Tensor], Tensor] | None:
+    """μ(s) = bounds(tanh(MLP(s))) for our deterministic actor, or ``None`` if the actor is something else."""
+    seq = loss.actor_network
+    mlp_td, tanh = seq.module[0], seq.module[1]
+    if not _is_relu_mlp(mlp_td.module) or mlp_td.in_keys != ["observation"] or tanh.clamp:
+        return None
+    low, high = tanh.action_low, tanh.action_high
+    non_trivial = bool(tanh.non_trivial["action"])
+
+    def act(layers: Layers, obs: Tensor) -> Tensor:
+        a = _mlp(layers, obs).tanh()
+        return low + (high - low) * (a + 1) / 2 if non_trivial else a
+
+    return act
+
+
+def td3_losses(loss: TD3Loss) -> LossFn | None:
+    """Fast TD3 losses: target smoothing noise, clipped double Q, actor on the first critic."""
+    act = _deterministic_actor(loss)
+    if act is None or not _check_plain(loss) or loss.qvalue_network.in_keys != ["observation", "action"]:
+        return None
+    prefix = ("module", "0", "module")
+    actor_layers, actor_target = _layers(loss.actor_network_params.get(prefix)), _layers(
+        loss.target_actor_network_params.get(prefix))
+    q_layers, q_target = _critic(loss.qvalue_network_params), _critic(loss.target_qvalue_network_params)
+
+    def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
+        obs, action, nxt = batch.get("observation"), batch.get("action"), batch.get("next")
+        out: dict[str, Tensor] = {}
+        if "loss_actor" in due:  # torchrl computes the actor loss first; it draws nothing
+            a = act(actor_layers, obs)
+            q0 = [(w[0].detach(), b[0].detach()) for w, b in q_layers]
+            out["loss_actor"] = -_mlp(q0, torch.cat([obs, a], -1)).squeeze(-1).mean()
+        noise = (torch.randn_like(action) * loss.policy_noise).clamp(-loss.noise_clip, loss.noise_clip)
+        with torch.no_grad():
+            next_obs = nxt.get("observation")
+            next_action = (act(actor_target, next_obs) + noise).clamp(
+                loss.min_action, loss.max_action
+            )
+            q_next = _mlp_stack(q_target, torch.cat([next_obs, next_action], -1))
+            target = _td0_target(batch, q_next.squeeze(-1).min(0)[0].unsqueeze(-1), loss.value_estimator.gamma)
+        q = _mlp_stack(q_layers, torch.cat([obs, action], -1)).squeeze(-1)
+        out["loss_qvalue"] = distance_loss(q, target.expand_as(q), loss.loss_function).sum(0).mean()
+        return out
+
+    return compute
+
+
+def ddpg_losses(loss: DDPGLoss) -> LossFn | None:
+    """Fast DDPG losses: one critic, target actor and target critic for the TD(0) target."""
+    act = _deterministic_actor(loss)
+    if act is None or not _check_plain(loss) or loss.value_network.in_keys != ["observation", "action"]:
+        return None
+    prefix = ("module", "0", "module")
+    actor_layers, actor_target = _layers(loss.actor_network_params.get(prefix)), _layers(
+        loss.target_actor_network_params.get(prefix))
+    q_layers, q_target = _critic(loss.value_network_params), _critic(loss.target_value_network_params)
+
+    def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
+        obs, nxt = batch.get("observation"), batch.get("next")
+        out: dict[str, Tensor] = {}
+        if "loss_actor" in due:
+            a = act(actor_layers, obs)
+            q = _mlp(_detached(q_layers), torch.cat([obs, a], -1))
+            out["loss_actor"] = -q.squeeze(-1).mean()
+        if "loss_value" in due:
+            with torch.no_grad():
+                next_obs = nxt.get("observation")
+                next_action = act(actor_target, next_obs)
+                q_next = _mlp(q_target, torch.cat([next_obs, next_action], -1))
+                target = _td0_target(batch, q_next, loss.value_estimator.gamma)
+            pred = _mlp(q_layers, torch.cat([obs, batch.get("action")], -1)).squeeze(-1)
+            out["loss_value"] = distance_loss(pred, target, loss.loss_function).mean()
+        return out
+
+    return compute

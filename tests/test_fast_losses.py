@@ -1,0 +1,105 @@
+"""The tensor-level SAC/TD3/DDPG losses equal torchrl's loss modules: values and gradients, same seed."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from omegaconf import OmegaConf
+
+from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.envs import make_env
+from tests.conftest import CONF
+
+B = 64
+
+
+@pytest.fixture(scope="module")
+def env():
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml"))
+    env = make_env(cfg, None, 0, None)
+    yield env
+    env.close()
+
+
+def _batch(env, terminated_every: int = 5):
+    g = torch.Generator().manual_seed(1)
+    td = env.fake_tensordict().expand(B).clone()
+    obs_dim, act_dim = td["observation"].shape[-1], td["action"].shape[-1]
+    td["observation"] = torch.randn(B, obs_dim, generator=g)
+    td["next", "observation"] = torch.randn(B, obs_dim, generator=g)
+    td["action"] = torch.rand(B, act_dim, generator=g) * 2 - 1
+    td["next", "reward"] = torch.randn(B, 1, generator=g)
+    done = (torch.arange(B) % terminated_every == 0).unsqueeze(-1)
+    td["next", "done"] = done
+    td["next", "terminated"] = done.clone()
+    return td.select("observation", "action", ("next", "observation"), ("next", "reward"), ("next", "done"),
+                     ("next", "terminated"))
+
+
+def _grads(loss_module, value: torch.Tensor) -> list[torch.Tensor]:
+    params = [p for p in loss_module.parameters() if p.requires_grad]
+    grads = torch.autograd.grad(value, params, allow_unused=True, retain_graph=True)
+    return [torch.zeros_like(p) if g is None else g for p, g in zip(params, grads)]
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3", "ddpg"])
+def test_fast_losses_match_torchrl(env, algo):
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
+    cfg["hidden_sizes"] = [32, 32]
+    parts = build_algorithm(cfg, env)
+    assert parts.fast_losses is not None
+    batch = _batch(env)
+    torch.manual_seed(3)
+    ref = parts.loss(batch.clone())
+    keys = [k for g in parts.groups.values() for k in g.loss_keys]
+    torch.manual_seed(3)
+    fast = parts.fast_losses(batch.clone(), set(keys))
+    for key in keys:
+        torch.testing.assert_close(fast[key], ref[key], msg=key)
+        for a, b in zip(_grads(parts.loss, fast[key]), _grads(parts.loss, ref[key]), strict=True):
+            torch.testing.assert_close(a, b, msg=key)
+    for key in set(fast) - set(keys):  # logged extras (SAC's alpha, entropy)
+        torch.testing.assert_close(fast[key], ref[key], msg=key)
+
+
+def test_td3_critic_only_update_draws_the_same_noise(env):
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
+    cfg["hidden_sizes"] = [32, 32]
+    parts = build_algorithm(cfg, env)
+    batch = _batch(env)
+    torch.manual_seed(4)
+    ref = parts.loss(batch.clone())
+    torch.manual_seed(4)
+    fast = parts.fast_losses(batch.clone(), {"loss_qvalue"})
+    assert set(fast) == {"loss_qvalue"}
+    torch.testing.assert_close(fast["loss_qvalue"], ref["loss_qvalue"])
+
+
+def test_fast_path_off_by_config(env):
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "sac.yaml"))
+    cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = False
+    assert build_algorithm(cfg, env).fast_losses is None
+
+
+def test_fast_soft_update_matches_torchrl(env):
+    from torchrl.objectives import SoftUpdate
+
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
+    cfg["hidden_sizes"] = [32, 32]
+    losses = []
+    for fast in (True, False):
+        torch.manual_seed(0)
+        parts = build_algorithm(cfg, env)
+        updater = parts.target_updater if fast else SoftUpdate(parts.loss, tau=float(cfg["tau"]))
+        torch.manual_seed(1)
+        with torch.no_grad():
+            for p in parts.loss.parameters():
+                p.add_(torch.randn_like(p))
+        start = {k: v.clone() for k, v in parts.loss.state_dict().items()}
+        updater.step()
+        updater.step()
+        losses.append(parts.loss.state_dict())
+    for k, v in losses[0].items():
+        torch.testing.assert_close(v, losses[1][k], msg=k)
+    assert any(not torch.equal(start[k], v) for k, v in losses[0].items())
