@@ -198,6 +198,9 @@ class Ours:
 
     def __init__(self, algo: str, before: bool = False) -> None:
         from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+        from torchrl.data.replay_buffers import RandomSampler
+
+        from nrnh_torchrl.offpolicy import uniform_sampler
 
         env_cfg = OmegaConf.to_container(OmegaConf.load("conf/env/spherenav_stage1.yaml"))
         algo_cfg = OmegaConf.to_container(OmegaConf.load(f"conf/algo/{algo}.yaml"))
@@ -219,14 +222,15 @@ class Ours:
         td["next", "reward"] = torch.randn(BUFFER, 1)
         td["next", "done"] = torch.rand(BUFFER, 1) < 0.01
         td["next", "terminated"] = td["next", "done"].clone()
-        self.rb = TensorDictReplayBuffer(storage=LazyTensorStorage(BUFFER), batch_size=BATCH)
+        self.rb = TensorDictReplayBuffer(storage=LazyTensorStorage(BUFFER), sampler=RandomSampler(), batch_size=BATCH)
         self.rb.extend(td.select("observation", "action", ("next", "observation"), ("next", "reward"),
                                  ("next", "done"), ("next", "terminated")))
         env.close()
+        self.sample = self.rb.sample if before else uniform_sampler(self.rb)
 
     def update(self, _buf: Buffer) -> None:
-        # report=False as in the training loop, which converts only the losses it logs
-        self.learner.update(self.rb.sample(), report=False)
+        # sampling and report=False as in the training loop (which converts only the losses it logs)
+        self.learner.update(self.sample(), report=False)
 
 
 def rate(model: object, buf: Buffer, n: int) -> float:

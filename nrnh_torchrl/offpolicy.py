@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import torch
-from tensordict import TensorDictBase
+from tensordict import TensorDict, TensorDictBase
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers import RandomSampler
@@ -83,6 +83,40 @@ def make_replay(algo: Mapping) -> TensorDictReplayBuffer:
         sampler=RandomSampler(),
         batch_size=int(algo["batch_size"]),
     )
+
+
+def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBase]:
+    """``replay.sample`` for the plain uniform buffer of :func:`make_replay`, without its per-call bookkeeping.
+
+    Draws the indices with the storage's own generator call (so the same seed gives the same batches as
+    ``replay.sample()``) and indexes the stored leaves directly: about 0.1 ms instead of 0.2-0.6 ms per
+    batch here (issue 7). Any other buffer (another sampler, transforms, a non-tensor storage) gets
+    ``replay.sample`` itself.
+    """
+    storage = replay._storage
+    transform = replay._transform
+    plain = (
+        type(replay._sampler) is RandomSampler
+        and type(storage) is LazyTensorStorage
+        and replay._sample_unit is None
+        and not getattr(replay._writer, "tracks_generations", False)
+        and (transform is None or len(transform) == 0)
+    )
+    if not plain:
+        return replay.sample
+    batch_size = int(replay._batch_size)
+    cache: list = [None, ()]  # the storage's TensorDict (replaced when a checkpoint is loaded) and its leaves
+
+    def sample() -> TensorDictBase:
+        data = storage._storage
+        if data is None or len(storage) == 0:
+            return replay.sample()  # lets torchrl raise its own error
+        if cache[0] is not data:
+            cache[0], cache[1] = data, tuple(data.items(True, True))
+        index = storage._rand_given_ndim(batch_size)
+        return TensorDict({key: leaf[index] for key, leaf in cache[1]}, batch_size=[batch_size])
+
+    return sample
 
 
 class OffPolicyPhase:
@@ -239,6 +273,7 @@ class OffPolicyPhase:
         bar = tqdm(total=total, initial=p.frames, unit="fr", disable=not tr["progress_bar"], dynamic_ncols=True)
         t0, f0, last_sr = time.perf_counter(), p.frames, float("nan")
         last_losses: dict[str, float] = {}
+        sample = uniform_sampler(self.replay)
         try:
             for batch in collector:
                 n = batch.numel()
@@ -248,7 +283,7 @@ class OffPolicyPhase:
                 if p.frames >= int(tr["init_random_frames"]):
                     n_updates = self._updates_for(n)
                     for i in range(n_updates):  # only the last update's losses can be logged: convert only those
-                        reported = self.learner.update(self.replay.sample(), report=i == n_updates - 1)
+                        reported = self.learner.update(sample(), report=i == n_updates - 1)
                         last_losses = reported or last_losses
                 if self.parts.on_batch is not None:
                     self.parts.on_batch(p.frames)
