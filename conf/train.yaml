@@ -35,6 +35,8 @@ train:
   save_replay_buffer: false
   keep_checkpoints: 3
   progress_bar: true
+  # collect in a separate process (both cores: env stepping overlaps updates); the policy lags up to 2 batches
+  async_collection: false
 
 obs_norm:
   enabled: true

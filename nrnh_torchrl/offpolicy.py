@@ -23,8 +23,10 @@ from torchrl.envs.utils import ExplorationType
 from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.async_collection import async_batches
 from nrnh_torchrl.checkpoint import CheckpointManager
 from nrnh_torchrl.envs import copy_obs_stats, obs_normalizer
+from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
 from nrnh_torchrl.learner import Learner
@@ -134,6 +136,7 @@ class OffPolicyPhase:
         replay: TensorDictReplayBuffer | None = None,
         stop_fn: Callable[[list[dict], int], bool] | None = None,
         log_prefix: str = "",
+        env_factory: Callable[[], EnvBase] | None = None,
     ) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
@@ -149,6 +152,9 @@ class OffPolicyPhase:
         # called after each periodic evaluation with (eval history, frames); True ends training early
         self.stop_fn = stop_fn
         self.log_prefix = log_prefix
+        # picklable builder of another training env like ``train_env``: train.async_collection runs it in a
+        # collection process (nrnh_torchrl/async_collection.py)
+        self.env_factory = env_factory
         self.progress = Progress()
         self._update_credit = 0.0
         self.checkpoints_written: list[str] = []
@@ -257,14 +263,24 @@ class OffPolicyPhase:
 
     def _collect(self, remaining: int, fpb: int, total: int, tr: Mapping, ev: Mapping) -> None:
         p = self.progress
-        collector = Collector(
-            self.train_env,
-            self.parts.explore_policy,
-            frames_per_batch=fpb,
-            total_frames=int(math.ceil(remaining / fpb) * fpb),
-            init_random_frames=max(0, int(tr["init_random_frames"]) - p.frames),
-            exploration_type=ExplorationType.RANDOM,
-        )
+        init_random = max(0, int(tr["init_random_frames"]) - p.frames)
+        collector = None
+        if tr.get("async_collection", False):
+            if self.env_factory is None:
+                raise ConfigError("train.async_collection=true needs a training env factory; this phase "
+                                  "(curriculum stage or warm-up) builds its env itself: set it to false")
+            batches = async_batches(self.env_factory, self.train_env, self.parts.explore_policy, remaining, fpb,
+                                    init_random)
+        else:
+            collector = Collector(
+                self.train_env,
+                self.parts.explore_policy,
+                frames_per_batch=fpb,
+                total_frames=int(math.ceil(remaining / fpb) * fpb),
+                init_random_frames=init_random,
+                exploration_type=ExplorationType.RANDOM,
+            )
+            batches = iter(collector)
         every_eval, every_ckpt = int(ev["every_frames"]), int(tr["checkpoint_every_frames"])
         every_log = int(self.cfg["logger"].get("log_every_frames", 1000))
         next_eval = (p.frames // every_eval + 1) * every_eval
@@ -275,7 +291,7 @@ class OffPolicyPhase:
         last_losses: dict[str, float] = {}
         sample = uniform_sampler(self.replay)
         try:
-            for batch in collector:
+            for batch in batches:
                 n = batch.numel()
                 p.frames += n
                 self._record_episodes(finished_episodes(batch, self.term_names))
@@ -310,4 +326,7 @@ class OffPolicyPhase:
                     break
         finally:
             bar.close()
-            collector.shutdown()
+            if collector is not None:
+                collector.shutdown()
+            else:
+                batches.close()  # stops and joins the collection process

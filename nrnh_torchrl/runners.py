@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 from nrnh_torchrl.algorithms import build_algorithm
@@ -38,7 +39,8 @@ def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
     try:
         parts = build_algorithm(plain["algo"], train_env)
         logger = make_logger(plain["logger"], run_dir, exp_name(plain))
-        phase = OffPolicyPhase(plain, run_dir, train_env, eval_env, parts, logger, reward_term_names(train_env))
+        phase = OffPolicyPhase(plain, run_dir, train_env, eval_env, parts, logger, reward_term_names(train_env),
+                               env_factory=partial(make_env, env_cfg, reward_cfg, seed, plain["obs_norm"]))
         restore_or_raise(phase.load_state_dict, resume)
         result = phase.run()
         return {

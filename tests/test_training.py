@@ -92,3 +92,14 @@ def test_dqn_trains_on_the_car_env_and_sac_is_refused(tiny, tmp_path):
     assert summary["frames"] == 150 and summary["eval"]["n"] == 1 and summary["eval"]["mean_length"] <= 30
     with pytest.raises(ConfigError, match="algo='sac' cannot drive a discrete action space"):
         run(compose_cfg(car + ["algo=sac"]), run_dir=tmp_path / "s")
+
+
+@pytest.mark.timeout(240)
+def test_async_collection_trains_a_tiny_run(tiny, tmp_path):
+    """train.async_collection: batches come from a collection process; same frame and update counts."""
+    cfg = compose_cfg(tiny + ["algo=td3", "env=spherenav_stage1", "reward=spherenav_curriculum",
+                              "train.async_collection=true"])
+    summary = run(cfg, run_dir=tmp_path)
+    assert summary["frames"] == 300 and summary["updates"] == 250
+    assert summary["eval"]["n"] == 2
+    assert CheckpointManager(tmp_path).list(), "no checkpoint written"

@@ -1,0 +1,99 @@
+"""End-to-end training frames/s at UTD 1: collection in its own process versus the single-process loop.
+
+Runs the real off-policy phase (``nrnh_torchrl.runners.run_offpolicy``'s parts) on SphereNav stage 1 with
+``train.async_collection`` false and true, alternating, and prints the steady-state frames/s of each and their
+ratio (target ≥ 1.5×). Steady state = from the first collected batch to the last, so the spawn of the
+worker process (printed separately) and the random warm-up frames are not counted. One learner thread.
+
+    python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import tempfile
+import time
+from functools import partial
+from pathlib import Path
+
+import torch
+from hydra import compose, initialize_config_dir
+
+from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.envs import make_env, reward_term_names
+from nrnh_torchrl.offpolicy import OffPolicyPhase
+from nrnh_torchrl.run_logger import MetricLogger
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def plain_config(algo: str, frames: int, warmup: int, async_collection: bool) -> dict:
+    from omegaconf import OmegaConf
+
+    overrides = [f"algo={algo}", "env=spherenav_stage1", "reward=spherenav_curriculum", "logger=csv",
+                 f"train.total_frames={frames}", "train.frames_per_batch=50", f"train.init_random_frames={warmup}",
+                 "train.utd_ratio=1.0", f"train.checkpoint_every_frames={10 * frames}", "train.progress_bar=false",
+                 f"eval.every_frames={10 * frames}", "eval.episodes=1", f"++train.async_collection={async_collection}"]
+    with initialize_config_dir(version_base="1.3", config_dir=str(CONF)):
+        cfg = compose(config_name="train", overrides=overrides)
+    return OmegaConf.to_container(cfg, resolve=True)
+
+
+def run_once(algo: str, frames: int, warmup: int, async_collection: bool) -> tuple[float, float]:
+    """(steady-state frames/s after the warm-up, seconds until the first batch arrived)."""
+    plain = plain_config(algo, frames, warmup, async_collection)
+    env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
+    train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"])
+    eval_env = make_env(env_cfg, reward_cfg, seed + 1, plain["obs_norm"], frozen_norm=True)
+    parts = build_algorithm(plain["algo"], train_env)
+    stamps: list[tuple[float, int]] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        phase = OffPolicyPhase(plain, Path(tmp), train_env, eval_env, parts, MetricLogger(None),
+                               reward_term_names(train_env),
+                               env_factory=partial(make_env, env_cfg, reward_cfg, seed, plain["obs_norm"]))
+        record = phase._record_episodes
+
+        def stamped(episodes: list) -> None:  # called once per collected batch, before its updates
+            stamps.append((time.perf_counter(), phase.progress.frames))
+            record(episodes)
+
+        phase._record_episodes = stamped
+        t0 = time.perf_counter()
+        phase.run(final_eval=False)
+        t_end = time.perf_counter()
+    train_env.close()
+    eval_env.close()
+    # from the batch that ended the random warm-up to the end: every later batch carries 50 updates
+    start = next(i for i, (_, f) in enumerate(stamps) if f >= warmup)
+    t_start, f_start = stamps[start]
+    return (frames - f_start) / (t_end - t_start), stamps[0][0] - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--algo", default="sac")
+    ap.add_argument("--frames", type=int, default=1500)
+    ap.add_argument("--warmup", type=int, default=300, help="random frames before updates start")
+    ap.add_argument("--repeats", type=int, default=2)
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+    print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
+    runs: dict[bool, list[tuple[float, float]]] = {False: [], True: []}
+    for _ in range(args.repeats):  # alternating, so drifting load hits both alike
+        for mode in (False, True):
+            runs[mode].append(run_once(args.algo, args.frames, args.warmup, mode))
+    fps = {m: statistics.median(r[0] for r in v) for m, v in runs.items()}
+    first = {m: statistics.median(r[1] for r in v) for m, v in runs.items()}
+    print(f"\n{args.algo}, UTD 1, 50 frames per batch, {args.frames} frames ({args.warmup} random), 1 learner thread\n")
+    print("| collection | frames/s after warm-up | s to first batch |")
+    print("|---|---|---|")
+    print(f"| same process | {fps[False]:.1f} | {first[False]:.2f} |")
+    print(f"| own process (async) | {fps[True]:.1f} | {first[True]:.2f} |")
+    print(f"\nasync / sync frames/s: {fps[True] / fps[False]:.2f}")
+    print(f"load average (1, 5, 15 min) at end: {os.getloadavg()}")
+
+
+if __name__ == "__main__":
+    main()
