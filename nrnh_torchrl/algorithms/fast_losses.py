@@ -3,8 +3,7 @@
 torchrl's loss modules rebuild TensorDicts and swap parameters into modules (``to_module``) several times per
 call; for 256x256 MLPs on a 2-core CPU that bookkeeping cost about a third of an update. The functions here
 compute the same maths (same terms, same reductions, same random draws in the same order) directly on the
-loss module's own parameter tensors, so optimisers, soft target updates and checkpoints are untouched. Twin
-critics are evaluated as one batched matmul over their stacked parameters.
+loss module's own parameter tensors, so optimisers, soft target updates and checkpoints are untouched.
 
 Only the losses whose optimiser group is due are computed: TD3's actor loss is skipped on the updates where
 the policy delay keeps the actor still (torchrl computes and discards it), which changes nothing since its
@@ -54,14 +53,14 @@ def _mlp(layers: Layers, x: Tensor) -> Tensor:
 
 
 def _mlp_stack(layers: Layers, x: Tensor) -> Tensor:
-    """N stacked ReLU MLPs (weights [N, out, in]) on a shared input [B, in] -> [N, B, out], one bmm per layer."""
-    last = len(layers) - 1
-    h = x.expand(layers[0][0].shape[0], *x.shape)
-    for i, (w, b) in enumerate(layers):
-        h = torch.baddbmm(b.unsqueeze(-2), h, w.transpose(-1, -2))
-        if i < last:
-            h = torch.relu(h)
-    return h
+    """N stacked ReLU MLPs (weights [N, out, in]) on a shared input [B, in] -> [N, B, out].
+
+    Each net runs on ``unbind`` views of the stacked parameters (one stack op in backward). One ``baddbmm`` per
+    layer was no faster with 1 thread and slower with 2 threads on a busy machine (issue 7 measurements).
+    """
+    per_layer = [(w.unbind(0), b.unbind(0)) for w, b in layers]
+    nets = len(per_layer[0][0])
+    return torch.stack([_mlp([(w[i], b[i]) for w, b in per_layer], x) for i in range(nets)])
 
 
 def _is_relu_mlp(module: nn.Module) -> bool:
