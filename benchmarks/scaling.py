@@ -134,7 +134,7 @@ def table_update(updates: int, repeats: int) -> None:
         print(f"| {width}x{width} | " + " | ".join(f"{med[(width, b)]:.2f}" for b in BATCHES) + " |")
 
 
-EVAL_EPISODES, EVAL_MAX_STEPS = 6, 600
+EVAL_EPISODES, EVAL_MAX_STEPS = 40, 600
 
 
 def noop_task(seed: int) -> int:
