@@ -103,3 +103,32 @@ def test_fast_soft_update_matches_torchrl(env):
     for k, v in losses[0].items():
         torch.testing.assert_close(v, losses[1][k], msg=k)
     assert any(not torch.equal(start[k], v) for k, v in losses[0].items())
+
+
+@pytest.mark.parametrize("algo", ["sac", "td3"])
+def test_fast_losses_follow_a_loaded_checkpoint(env, algo):
+    """The cached parameter lists are the loss module's own tensors, which load_state_dict fills in place."""
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
+    cfg["hidden_sizes"] = [32, 32]
+    torch.manual_seed(0)
+    parts = build_algorithm(cfg, env)
+    torch.manual_seed(1)
+    other = build_algorithm(cfg, env)
+    parts.loss.load_state_dict(other.loss.state_dict())
+    batch = _batch(env)
+    keys = {k for g in parts.groups.values() for k in g.loss_keys}
+    for key in keys:
+        torch.manual_seed(2)
+        ours = parts.fast_losses(batch.clone(), keys)[key]
+        torch.manual_seed(2)
+        torch.testing.assert_close(ours, other.loss(batch.clone())[key], msg=key)
+
+
+def test_priority_weights_are_refused(env):
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
+    cfg["hidden_sizes"] = [32, 32]
+    parts = build_algorithm(cfg, env)
+    batch = _batch(env)
+    batch[parts.loss.tensor_keys.priority_weight] = torch.ones(B)
+    with pytest.raises(ValueError, match="fast_losses=false"):
+        parts.fast_losses(batch, {"loss_qvalue"})

@@ -88,8 +88,15 @@ def _detached(layers: Layers) -> Layers:
 
 
 def _check_plain(loss: LossModule) -> bool:
-    """The fast paths assume mean reduction, TD(0) targets and no priority weights (uniform replay)."""
+    """The fast paths assume mean reduction and TD(0) targets."""
     return loss.reduction == "mean" and isinstance(loss._value_estimator, TD0Estimator)
+
+
+def _refuse_priority_weights(loss: LossModule, batch: TensorDictBase) -> None:
+    """The fast paths do not weight by replay priority (the prioritized samplers do not load here anyway)."""
+    if loss.use_prioritized_weights in (True, "auto") and batch.get(loss.tensor_keys.priority_weight, None) is not None:
+        raise ValueError("the batch carries priority weights, which algo.fast_losses ignores: "
+                         "set algo.fast_losses=false to use torchrl's loss module")
 
 
 def sac_losses(loss: SACLoss) -> LossFn | None:
@@ -117,6 +124,7 @@ def sac_losses(loss: SACLoss) -> LossFn | None:
         return safetanh_noeps(u), _normal_log_prob(u, loc, scale).sum(-1) - log_det.sum(-1)
 
     def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
+        _refuse_priority_weights(loss, batch)
         obs, nxt = batch.get("observation"), batch.get("next")
         alpha = loss._alpha
         out: dict[str, Tensor] = {}
@@ -170,6 +178,7 @@ def td3_losses(loss: TD3Loss) -> LossFn | None:
     q_layers, q_target = _critic(loss.qvalue_network_params), _critic(loss.target_qvalue_network_params)
 
     def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
+        _refuse_priority_weights(loss, batch)
         obs, action, nxt = batch.get("observation"), batch.get("action"), batch.get("next")
         out: dict[str, Tensor] = {}
         if "loss_actor" in due:  # torchrl computes the actor loss first; it draws nothing
@@ -202,6 +211,7 @@ def ddpg_losses(loss: DDPGLoss) -> LossFn | None:
     q_layers, q_target = _critic(loss.value_network_params), _critic(loss.target_value_network_params)
 
     def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
+        _refuse_priority_weights(loss, batch)
         obs, nxt = batch.get("observation"), batch.get("next")
         out: dict[str, Tensor] = {}
         if "loss_actor" in due:
