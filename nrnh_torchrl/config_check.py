@@ -79,6 +79,9 @@ def check_config(cfg: Mapping) -> None:
         if not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid; expected {allowed}")
     # optional key: ``++train.exact_resume=true`` until conf/train.yaml lists it
+    if cfg["train"].get("async_collection", False) and cfg["train"].get("exact_resume", False):
+        raise ConfigError("train.async_collection=true cannot be combined with train.exact_resume=true "
+                          "(the collection process's timing makes a run non-reproducible)")
     exact = cfg["train"].get("exact_resume", False)
     if not isinstance(exact, bool):
         raise ConfigError(f"train.exact_resume={exact!r} is invalid; expected true or false")

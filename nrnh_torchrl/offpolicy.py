@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from tensordict import TensorDictBase
+from tensordict import TensorDict, TensorDictBase
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers import RandomSampler
@@ -30,8 +30,10 @@ from torchrl.envs.utils import ExplorationType
 from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.async_collection import async_batches
 from nrnh_torchrl.checkpoint import CheckpointManager, compact_replay_state, expand_replay_state
 from nrnh_torchrl.envs import copy_obs_stats, gym_unwrapped, obs_normalizer
+from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
 from nrnh_torchrl.learner import Learner
@@ -95,6 +97,40 @@ def make_replay(algo: Mapping) -> TensorDictReplayBuffer:
     )
 
 
+def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBase]:
+    """``replay.sample`` for the plain uniform buffer of :func:`make_replay`, without its per-call bookkeeping.
+
+    Draws the indices with the storage's own generator call (so the same seed gives the same batches as
+    ``replay.sample()``) and indexes the stored leaves directly: about 0.1 ms instead of 0.2-0.6 ms per
+    batch here (issue 7). Any other buffer (another sampler, transforms, a non-tensor storage) gets
+    ``replay.sample`` itself.
+    """
+    storage = replay._storage
+    transform = replay._transform
+    plain = (
+        type(replay._sampler) is RandomSampler
+        and type(storage) is LazyTensorStorage
+        and replay._sample_unit is None
+        and not getattr(replay._writer, "tracks_generations", False)
+        and (transform is None or len(transform) == 0)
+    )
+    if not plain:
+        return replay.sample
+    batch_size = int(replay._batch_size)
+    cache: list = [None, ()]  # the storage's TensorDict (replaced when a checkpoint is loaded) and its leaves
+
+    def sample() -> TensorDictBase:
+        data = storage._storage
+        if data is None or len(storage) == 0:
+            return replay.sample()  # lets torchrl raise its own error
+        if cache[0] is not data:
+            cache[0], cache[1] = data, tuple(data.items(True, True))
+        index = storage._rand_given_ndim(batch_size)
+        return TensorDict({key: leaf[index] for key, leaf in cache[1]}, batch_size=[batch_size])
+
+    return sample
+
+
 class OffPolicyPhase:
     """Trains one algorithm on one env to ``train.total_frames`` frames, resumable from a checkpoint."""
 
@@ -110,6 +146,7 @@ class OffPolicyPhase:
         replay: TensorDictReplayBuffer | None = None,
         stop_fn: Callable[[list[dict], int], bool] | None = None,
         log_prefix: str = "",
+        env_factory: Callable[[], EnvBase] | None = None,
     ) -> None:
         self.cfg = cfg
         self.run_dir = Path(run_dir)
@@ -125,6 +162,9 @@ class OffPolicyPhase:
         # called after each periodic evaluation with (eval history, frames); True ends training early
         self.stop_fn = stop_fn
         self.log_prefix = log_prefix
+        # picklable builder of another training env like ``train_env``: train.async_collection runs it in a
+        # collection process (nrnh_torchrl/async_collection.py)
+        self.env_factory = env_factory
         self.progress = Progress()
         self._update_credit = 0.0
         self.checkpoints_written: list[str] = []
@@ -255,14 +295,24 @@ class OffPolicyPhase:
         p = self.progress
         if remaining <= 0 or p.stopped_early:
             return False
-        collector = Collector(
-            self.train_env,
-            self.parts.explore_policy,
-            frames_per_batch=fpb,
-            total_frames=int(math.ceil(remaining / fpb) * fpb),
-            init_random_frames=max(0, int(tr["init_random_frames"]) - p.frames),
-            exploration_type=ExplorationType.RANDOM,
-        )
+        init_random = max(0, int(tr["init_random_frames"]) - p.frames)
+        collector = None
+        if tr.get("async_collection", False):
+            if self.env_factory is None:
+                raise ConfigError("train.async_collection=true needs a training env factory; this phase "
+                                  "(curriculum stage or warm-up) builds its env itself: set it to false")
+            batches = async_batches(self.env_factory, self.train_env, self.parts.explore_policy, remaining, fpb,
+                                    init_random)
+        else:
+            collector = Collector(
+                self.train_env,
+                self.parts.explore_policy,
+                frames_per_batch=fpb,
+                total_frames=int(math.ceil(remaining / fpb) * fpb),
+                init_random_frames=init_random,
+                exploration_type=ExplorationType.RANDOM,
+            )
+            batches = iter(collector)
         every_eval, every_ckpt = int(ev["every_frames"]), int(tr["checkpoint_every_frames"])
         every_log = int(self.cfg["logger"].get("log_every_frames", 1000))
         next_eval = (p.frames // every_eval + 1) * every_eval
@@ -272,15 +322,18 @@ class OffPolicyPhase:
         t0, f0, last_sr = time.perf_counter(), p.frames, float("nan")
         restart = False
         last_losses: dict[str, float] = {}
+        sample = uniform_sampler(self.replay)
         try:
-            for batch in collector:
+            for batch in batches:
                 n = batch.numel()
                 p.frames += n
                 self._record_episodes(finished_episodes(batch, self.term_names))
                 self._store(batch)
                 if p.frames >= int(tr["init_random_frames"]):
-                    for _ in range(self._updates_for(n)):
-                        last_losses = self.learner.update(self.replay.sample())
+                    n_updates = self._updates_for(n)
+                    for i in range(n_updates):  # only the last update's losses can be logged: convert only those
+                        reported = self.learner.update(sample(), report=i == n_updates - 1)
+                        last_losses = reported or last_losses
                 if self.parts.on_batch is not None:
                     self.parts.on_batch(p.frames)
                 if p.frames >= next_log:
@@ -311,5 +364,8 @@ class OffPolicyPhase:
                     break
         finally:
             bar.close()
-            collector.shutdown(close_env=not restart)  # the next segment steps the same env
+            if collector is not None:
+                collector.shutdown(close_env=not restart)  # the next segment steps the same env
+            else:
+                batches.close()  # stops and joins the collection process
         return restart
