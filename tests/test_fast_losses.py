@@ -46,6 +46,7 @@ def _grads(loss_module, value: torch.Tensor) -> list[torch.Tensor]:
 def test_fast_losses_match_torchrl(env, algo):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
     cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = True
     parts = build_algorithm(cfg, env)
     assert parts.fast_losses is not None
     batch = _batch(env)
@@ -65,6 +66,7 @@ def test_fast_losses_match_torchrl(env, algo):
 def test_td3_critic_only_update_draws_the_same_noise(env):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
     cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = True
     parts = build_algorithm(cfg, env)
     batch = _batch(env)
     torch.manual_seed(4)
@@ -78,6 +80,7 @@ def test_td3_critic_only_update_draws_the_same_noise(env):
 def test_fast_path_off_by_config(env):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "sac.yaml"))
     cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = True
     cfg["fast_losses"] = False
     assert build_algorithm(cfg, env).fast_losses is None
 
@@ -87,6 +90,7 @@ def test_fast_soft_update_matches_torchrl(env):
 
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
     cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = True
     losses = []
     for fast in (True, False):
         torch.manual_seed(0)
@@ -110,6 +114,7 @@ def test_fast_losses_follow_a_loaded_checkpoint(env, algo):
     """The cached parameter lists are the loss module's own tensors, which load_state_dict fills in place."""
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
     cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = True
     torch.manual_seed(0)
     parts = build_algorithm(cfg, env)
     torch.manual_seed(1)
@@ -127,6 +132,7 @@ def test_fast_losses_follow_a_loaded_checkpoint(env, algo):
 def test_priority_weights_are_refused(env):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
     cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = True
     parts = build_algorithm(cfg, env)
     batch = _batch(env)
     batch[parts.loss.tensor_keys.priority_weight] = torch.ones(B)
