@@ -24,6 +24,8 @@ from tests.conftest import TINY, compose_cfg, run_train_subprocess
 
 QUIET = [a for a in TINY if not a.startswith("logger")] + ["logger=none"]
 NO_STEPS = [a for a in QUIET if not a.startswith("env.params.max_steps")]
+# the discrete car as a plain training run (its default job is the tri-fold pipeline)
+CAR_DQN = NO_STEPS + ["env=car_static_a", "algo=dqn", "job=train"]
 BAD_YAML = "name: broken\nblocks: [1, 2\n"
 
 # (id, overrides, message fragment). Every one is a ConfigError raised by pipeline.run before any training.
@@ -52,14 +54,16 @@ CONFIG_CASES = [
     # algorithm against action space
     ("sac_on_ur3", NO_STEPS + ["env=ur3_reach", "algo=sac"],
      "algo='sac' cannot drive a discrete action space; it supports: continuous"),
-    ("td3_on_car", NO_STEPS + ["env=car_static_a", "algo=td3"], "algo='td3' cannot drive a discrete action space"),
+    # a plain training run (job=train) of the discrete car; on the car's default tri-fold job algo=td3 is TD3-m
+    ("td3_on_car", NO_STEPS + ["env=car_static_a", "algo=td3", "job=train"],
+     "algo='td3' cannot drive a discrete action space"),
     ("dqn_on_spherenav", QUIET + ["algo=dqn", "algo.hidden_sizes=[32,32]"],
      "algo='dqn' cannot drive a continuous action space; it supports: discrete"),
-    ("car_layout_unknown_field", NO_STEPS + ["env=car_static_a", "algo=dqn", "env.params.layout={tmp}/extra.yaml"],
+    ("car_layout_unknown_field", CAR_DQN + ["env.params.layout={tmp}/extra.yaml"],
      "field 'size' is not known; allowed: name, arena_size"),
-    ("car_layout_unparsable", NO_STEPS + ["env=car_static_a", "algo=dqn", "env.params.layout={tmp}/broken.yaml"],
+    ("car_layout_unparsable", CAR_DQN + ["env.params.layout={tmp}/broken.yaml"],
      "broken.yaml: cannot be parsed (while parsing a flow sequence"),
-    ("car_layout_missing", NO_STEPS + ["env=car_static_a", "algo=dqn", "env.params.layout={tmp}/none.yaml"],
+    ("car_layout_missing", CAR_DQN + ["env.params.layout={tmp}/none.yaml"],
      "none.yaml does not exist"),
 ]
 
@@ -72,11 +76,11 @@ def _layouts(tmp_path) -> None:
 @pytest.mark.parametrize("overrides,message", [c[1:] for c in CONFIG_CASES], ids=[c[0] for c in CONFIG_CASES])
 def test_config_error_is_one_line(overrides, message, tmp_path):
     _layouts(tmp_path)
-    from nrnh_torchrl.jobs import run_job
+    from nrnh_torchrl.jobs import job_name, run_job
 
     cfg = compose_cfg([o.replace("{tmp}", str(tmp_path)) for o in overrides])
     with pytest.raises(ConfigError) as info:
-        run_job(cfg) if cfg.job != "train" else run(cfg, run_dir=tmp_path / "run")
+        run_job(cfg) if job_name(cfg) != "train" else run(cfg, run_dir=tmp_path / "run")
     text = str(info.value)
     assert message in text, text
     assert "\n" not in text
@@ -145,7 +149,7 @@ CLI_CASES = [
      "error: env='spherenav_final' (env.params / reward.terms): unknown SphereNav argument(s) ['n_rays']"),
     ("sac_on_ur3", NO_STEPS + ["env=ur3_reach", "algo=sac"], 2,
      "error: algo='sac' cannot drive a discrete action space; it supports: continuous"),
-    ("layout_unparsable", NO_STEPS + ["env=car_static_a", "algo=dqn", "env.params.layout={tmp}/broken.yaml"], 2,
+    ("layout_unparsable", CAR_DQN + ["env.params.layout={tmp}/broken.yaml"], 2,
      "broken.yaml: cannot be parsed (while parsing a flow sequence"),
     ("resume_truncated_file", ["resume={tmp}/ckpt_0000000100.pt"], 2,
      "error: checkpoint {tmp}/ckpt_0000000100.pt is truncated or corrupt"),
