@@ -53,21 +53,25 @@ def reaction_delay_ms(env: EnvBase, policy: TensorDictModuleBase, seed: int, dec
                       max_steps: int = 300) -> float | None:
     """Median ms from the three views to the action (O_co → CNN2 → state → actor) on a blocked state.
 
-    Rendering is the simulator's part and is left out; without CNN2 in the loop this is the actor alone. None if
-    no blocked state turned up within ``max_steps`` steps.
+    The car drives straight ahead until it is blocked (whatever the policy would do, so every phase is timed on
+    the same kind of state), then the perception steps and the policy are timed ``decisions`` times. Rendering
+    is the simulator's part and is left out; without CNN2 in the loop this is the actor alone. None if no
+    blocked state turned up within ``max_steps`` steps.
     """
     steps = _perception(env)
     raw = env.base_env.observation_spec["observation"].shape[-1]  # the env's vector, before CNN2's case is added
     env.set_seed(seed)
     td = env.reset()
+    ahead = -1.0 if env.action_spec.domain != "discrete" else 0  # the first macro action: forward
+    for _ in range(max_steps):
+        if bool(td.get("front_blocked", torch.tensor(True))):
+            break
+        td.set("action", torch.full(env.action_spec.shape, ahead, dtype=env.action_spec.dtype))
+        td = env.step_and_maybe_reset(td)[1]
+    else:
+        return None
+    times = []
     with set_exploration_type(ExplorationType.DETERMINISTIC):
-        for _ in range(max_steps):
-            if bool(td.get("front_blocked", torch.tensor(True))):
-                break
-            td = env.step_and_maybe_reset(policy(td))[1]
-        else:
-            return None
-        times = []
         for _ in range(decisions):
             x = td.clone()
             if steps:

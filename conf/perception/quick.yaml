@@ -12,6 +12,6 @@ cnn2:
   epochs: 10
   size_sweep: []
 cnn1:
-  dataset_size: 160
+  dataset_size: 200
   test_size: 80
-  epochs: 4
+  epochs: 10
