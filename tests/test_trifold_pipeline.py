@@ -168,6 +168,18 @@ def test_two_phase_run_end_to_end_then_a_warm_started_phase(tmp_path, monkeypatc
     assert set(drl["nets"]) == set(usl["nets"])
 
 
+def test_evaluate_py_refuses_a_trifold_run_clearly(tmp_path):
+    from nrnh_torchrl.errors import CheckpointError
+    from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint
+
+    (tmp_path / "phases").mkdir()
+    (tmp_path / "trifold_config.json").write_text("{}")
+    (tmp_path / "phases" / "1_ssl.pt").write_bytes(b"")
+    for target in (tmp_path, tmp_path / "phases" / "1_ssl.pt"):
+        with pytest.raises(CheckpointError, match="is a tri-fold \\(car\\) run"):
+            resolve_checkpoint(target)
+
+
 def test_a_warm_started_phase_without_a_checkpoint_fails_clearly(tmp_path):
     res = run_train_subprocess(["phase=usl", "env=dynamic", "logger=none"], cwd=tmp_path, timeout=120)
     assert res.returncode == 2

@@ -49,6 +49,10 @@ def resolve_checkpoint(target: str | Path | None) -> LoadedCheckpoint:
     if target is None or str(target) == "":
         raise CheckpointError("checkpoint=null: give a checkpoint file or a run folder (checkpoint=<path>)")
     path = Path(target).expanduser()
+    trifold_dir = path if path.is_dir() else path.parent.parent
+    if (trifold_dir / "trifold_config.json").is_file():
+        raise CheckpointError(f"checkpoint={path} is a tri-fold (car) run: its phases are evaluated by the run "
+                              "itself (summary.json, phase_results); evaluate.py's suites take SphereNav checkpoints")
     if path.is_dir():
         found = CheckpointManager(path).latest_good()
         if found is None:
