@@ -167,15 +167,27 @@ def _deterministic_actor(loss: TD3Loss | DDPGLoss) -> Callable[[Layers, Tensor],
     return act
 
 
-def td3_losses(loss: TD3Loss) -> LossFn | None:
-    """Fast TD3 losses: target smoothing noise, clipped double Q, actor on the first critic."""
+def _deterministic_nets(loss: LossModule, critic: str) -> tuple | None:
+    """TD3 / DDPG's actor function and the layers of the actor, critic and their targets; None when the loss is not
+    the plain shape the fast path handles (``critic``: the loss's critic name, ``qvalue`` or ``value``)."""
     act = _deterministic_actor(loss)
-    if act is None or not _check_plain(loss) or loss.qvalue_network.in_keys != ["observation", "action"]:
+    network = getattr(loss, f"{critic}_network")
+    if act is None or not _check_plain(loss) or network.in_keys != ["observation", "action"]:
         return None
     prefix = ("module", "0", "module")
-    actor_layers, actor_target = _layers(loss.actor_network_params.get(prefix)), _layers(
-        loss.target_actor_network_params.get(prefix))
-    q_layers, q_target = _critic(loss.qvalue_network_params), _critic(loss.target_qvalue_network_params)
+    actor = _layers(loss.actor_network_params.get(prefix))
+    actor_target = _layers(loss.target_actor_network_params.get(prefix))
+    q = _critic(getattr(loss, f"{critic}_network_params"))
+    q_target = _critic(getattr(loss, f"target_{critic}_network_params"))
+    return act, actor, actor_target, q, q_target
+
+
+def td3_losses(loss: TD3Loss) -> LossFn | None:
+    """Fast TD3 losses: target smoothing noise, clipped double Q, actor on the first critic."""
+    nets = _deterministic_nets(loss, "qvalue")
+    if nets is None:
+        return None
+    act, actor_layers, actor_target, q_layers, q_target = nets
 
     def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
         _refuse_priority_weights(loss, batch)
@@ -202,13 +214,10 @@ def td3_losses(loss: TD3Loss) -> LossFn | None:
 
 def ddpg_losses(loss: DDPGLoss) -> LossFn | None:
     """Fast DDPG losses: one critic, target actor and target critic for the TD(0) target."""
-    act = _deterministic_actor(loss)
-    if act is None or not _check_plain(loss) or loss.value_network.in_keys != ["observation", "action"]:
+    nets = _deterministic_nets(loss, "value")
+    if nets is None:
         return None
-    prefix = ("module", "0", "module")
-    actor_layers, actor_target = _layers(loss.actor_network_params.get(prefix)), _layers(
-        loss.target_actor_network_params.get(prefix))
-    q_layers, q_target = _critic(loss.value_network_params), _critic(loss.target_value_network_params)
+    act, actor_layers, actor_target, q_layers, q_target = nets
 
     def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
         _refuse_priority_weights(loss, batch)
