@@ -23,7 +23,7 @@ CAMERA_TRIGGERS = ("blocked", "always", "never")
 SUCCESS_SOURCES = ("ground_truth", "external")
 # Observation-vector features and their widths.
 FEATURES = {"ultrasonic": 1, "blocked": 1, "collision_case": 5, "collision_bits": 3, "target_in_view": 3,
-            "pose": 4}
+            "pose": 4, "last_action": 4}
 
 
 def _bad(name: str, value: Any, allowed: str) -> ValueError:

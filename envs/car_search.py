@@ -15,7 +15,8 @@ does). Reward eq. 11 (:mod:`envs.car_reward`); ``max_steps`` (30) truncates.
 Observation: with ``views_in_obs`` (default) a Dict space of
     ``observation``: float32 vector of the ``observation`` features, in order — ``ultrasonic`` (m), ``blocked``
     (0/1), ``collision_case`` (one-hot of C_c ∈ 0..4, ground truth), ``collision_bits`` (3), ``target_in_view``
-    (3, ground truth), ``pose`` (x, y, cos θ, sin θ);
+    (3, ground truth), ``pose`` (x, y, cos θ, sin θ), ``last_action`` (4: one-hot of the previous macro action
+    in the order forward, left, right, back; zeros after a reset — what the robot knows it just did);
     ``views``: uint8 (3, H, W) [left, front, right]; all zeros on a step without views.
     With ``views_in_obs=false`` just the ``observation`` vector (a Box), for agents that need no images.
 Info (same keys at reset and step): ``ultrasonic``, ``ranges`` (3: left, front, right), ``front_blocked``,
@@ -35,7 +36,7 @@ import gymnasium as gym
 import numpy as np
 import pybullet as p
 
-from envs.car_actions import continuous_to_index, macro_segments
+from envs.car_actions import ACTION_NAMES, continuous_to_index, macro_segments
 from envs.car_config import FEATURES, CarSearchConfig, resolve_config
 from envs.car_layouts import Block, load_layout
 from envs.car_reward import CarReward
@@ -144,6 +145,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         self._terms = np.zeros(len(self._reward))
         self._episode_terms = np.zeros(len(self._reward))
         self._steps = 0
+        self._last_action = -1
         self._sense_state: dict[str, Any] = {}
 
     # ----------------------------------------------------------------- public API
@@ -189,6 +191,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         self._place_target(options.get("target"))
         self._place_start(options.get("pose"), bool(options.get("start_anywhere", False)))
         self._steps = 0
+        self._last_action = -1
         self._terms[:] = 0.0
         self._episode_terms[:] = 0.0
         self._sense()
@@ -198,6 +201,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
 
     def step(self, action: Any) -> tuple[dict | np.ndarray, float, bool, bool, dict]:
         index = self._action_index(action)
+        self._last_action = index
         cfg = self.config
         contact, halted = self._drive(index)
         moved = self._operate()
@@ -382,6 +386,9 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         s, (x, y, th) = self._sense_state, self._pose
         onehot = np.zeros(N_CASES)
         onehot[s["case"]] = 1.0
+        last = np.zeros(len(ACTION_NAMES))
+        if self._last_action >= 0:
+            last[ACTION_NAMES.index(self.config.actions[self._last_action])] = 1.0
         values = {
             "ultrasonic": s["ranges"][1:2],
             "blocked": (float(s["front_blocked"]),),
@@ -389,6 +396,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
             "collision_bits": s["bits"],
             "target_in_view": s["in_view"],
             "pose": (x, y, math.cos(th), math.sin(th)),
+            "last_action": last,
         }
         vec = np.concatenate([np.asarray(values[f], dtype=np.float32) for f in self.config.observation])
         return {"observation": vec, "views": self._views.copy()} if self.config.views_in_obs else vec

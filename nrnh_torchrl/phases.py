@@ -86,21 +86,28 @@ def phase_parts(name: str, spec: Mapping, nets: TwinNets, algo: Mapping, env: En
     ``actions``, whose order the continuous action's bins follow)."""
     loss_kind = spec["loss"]
     if loss_kind == "ssl":
-        loss = SSLLoss(nets.actor, nets.critic, nets.real_critic, tau=spec["tau"], n_actions=len(spec["actions"]))
+        loss = SSLLoss(nets.actor, nets.critic, nets.real_critic, tau=spec["tau"], n_actions=len(spec["actions"]),
+                       imitation_weight=spec.get("imitation_weight", 0.0))
         explore = SafeRandomPolicy(spec["safe_actions"], spec["actions"], case_key=case_key)
         return AlgorithmParts(loss, explore, nets.actor, _optim_groups(loss, spec["lr"], spec["actor_every"]), loss)
     if loss_kind == "usl":
         if spec.get("real_actor_init", "random") == "random":
             reinit_(nets.real_actor)
         loss = USLLoss(nets.actor, nets.critic, nets.real_actor, nets.real_critic, gamma=spec["gamma"],
-                       tau=spec["tau"], critic_action=spec["critic_action"], mask_terminal=spec["mask_terminal"])
+                       tau=spec["tau"], critic_action=spec["critic_action"], mask_terminal=spec["mask_terminal"],
+                       imitation_weight=spec.get("imitation_weight", 0.0))
         return AlgorithmParts(loss, _explorer(nets, env, spec["exploration_sigma"]), nets.actor,
                               _optim_groups(loss, spec["lr"], spec["actor_every"]), loss)
     if loss_kind != "drl":
         raise ValueError(f"pipeline.{name}.loss={loss_kind!r} is invalid; allowed: {', '.join(PHASE_LOSSES)}")
+    return _drl_parts(nets, algo, env, pretrained, name)
+
+
+def _drl_parts(nets: TwinNets, algo: Mapping, env: EnvBase, pretrained: bool, name: str) -> AlgorithmParts:
     if algo["name"] == "nrnh":
         loss = NRNHDRLLoss(nets.actor, nets.critic, nets.real_actor, nets.real_critic, gamma=algo["gamma"],
-                           tau=algo["tau"], critic_action=algo["critic_action"], mask_terminal=algo["mask_terminal"])
+                           tau=algo["tau"], critic_action=algo["critic_action"], mask_terminal=algo["mask_terminal"],
+                           imitation_weight=algo.get("imitation_weight", 0.0))
         return AlgorithmParts(loss, _explorer(nets, env, algo["exploration_sigma"]), nets.actor,
                               _optim_groups(loss, algo["lr"], algo["policy_delay"]), loss)
     parts = build_algorithm(algo, env)

@@ -1,17 +1,20 @@
 """CNN2 for the tri-fold run: a given ``models_dir``, a cached earlier training, or a fresh one (then cached).
 
-The cache key is the env, the seed and every perception setting, so a run never picks up weights trained
-differently; ``pipeline.perception.cnn2_in_loop=false`` skips perception and uses the simulator's ground truth.
+The cache key is the env (its parameters and its layout's content, so an edited layout file retrains), the seed
+and every perception setting, so a run never picks up weights trained differently;
+``pipeline.perception.cnn2_in_loop=false`` skips perception and uses the simulator's ground truth.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import logging
 from collections.abc import Mapping
 from pathlib import Path
 
+from envs.car_layouts import load_layout
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.perception_config import parse_perception
 
@@ -33,7 +36,8 @@ def perception_models(plain: Mapping) -> Path | None:
 
     env = plain["env"]
     settings = parse_perception(plain["perception"])
-    key = hashlib.sha256(json.dumps([env["name"], env["params"], plain["perception"]], sort_keys=True,
+    layout = dataclasses.asdict(load_layout(env["params"]["layout"]))
+    key = hashlib.sha256(json.dumps([env["name"], env["params"], layout, plain["perception"]], sort_keys=True,
                                     default=str).encode()).hexdigest()[:12]
     out = Path(pc["cache_dir"]).expanduser() / f"{env['name']}_s{settings.seed}_{key}"
     if (out / CNN2_FILE).is_file():

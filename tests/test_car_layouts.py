@@ -17,10 +17,11 @@ GOOD = {
 }
 
 
-@pytest.mark.parametrize("name", ["car_static_a", "car_static_b", "car_static_c", "car_dynamic"])
+@pytest.mark.parametrize("name", ["car_static_a", "car_static_b", "car_static_c", "car_dynamic", "car_maze_a",
+                                  "car_maze_dynamic"])
 def test_bundled_layouts_load_and_leave_room_to_start_and_hide_the_target(name):
     layout = load_layout(name)
-    assert layout.name == name and layout.arena_size == 2.0 and layout.blocks
+    assert layout.name == name and layout.arena_size in (1.6, 2.0) and layout.blocks
     import numpy as np
 
     rng = np.random.default_rng(0)
@@ -29,7 +30,7 @@ def test_bundled_layouts_load_and_leave_room_to_start_and_hide_the_target(name):
         start = sample_position(rng, layout.start, 0.134, layout.blocks, layout.arena_size,
                                 (Keepout(target, 0.06),), what="start")
         assert disc_is_free(start, 0.134, layout.blocks, layout.arena_size)
-    assert any(not b.movable for b in layout.blocks) == (name == "car_dynamic")
+    assert any(not b.movable for b in layout.blocks) == name.endswith("dynamic")
 
 
 def test_json_layout_and_defaults(tmp_path):
@@ -83,7 +84,7 @@ def test_malformed_layout_names_the_field(changes, field):
 
 
 def test_missing_unknown_and_unparsable_files(tmp_path):
-    with pytest.raises(LayoutError, match="'nowhere' is not known; allowed: car_dynamic, car_static_a"):
+    with pytest.raises(LayoutError, match="'nowhere' is not known; allowed: car_dynamic, car_maze_a"):
         load_layout("nowhere")
     with pytest.raises(LayoutError, match="does not exist"):
         load_layout(tmp_path / "absent.yaml")

@@ -8,7 +8,7 @@ gamma: 0.9
 tau: 0.1
 lr: 1.0e-3
 # the paper's N = 1; with 1 the DRL phase found the target in 0 of 150 training episodes on car_static_a (seed 1,
-# ground-truth case), with 32 in 12 of 150 and 10 % at evaluation, so the default is 32 (pipeline.ssl/usl keep 1)
+# ground-truth case), with 32 in 12 of 150 and 10 % at evaluation, so the default is 32 (pipeline.ssl/usl too)
 batch_size: 32
 buffer_size: 10000
 hidden_sizes: [250, 200]
@@ -20,3 +20,5 @@ exploration_sigma: 0.2
 critic_action: taken
 # drop the bootstrap term after the target is seen (the equations have no terminal case)
 mask_terminal: true
+# lambda * (a_p - a_taken)^2 added to eq. 12's actor loss (losses/twin.py); 0 = the paper's DRL phase
+imitation_weight: 0.0

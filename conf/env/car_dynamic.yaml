@@ -29,6 +29,7 @@ params:
   success_source: ground_truth
   # every `every_steps` decisions, `blocks_per_move` movable blocks shift by up to `max_shift` m (`gap` m clearance)
   operator: {enabled: true, every_steps: 3, blocks_per_move: 1, max_shift: 0.3, gap: 0.05}
-  observation: [ultrasonic, collision_case]
+  # the agent's inputs (last_action: our addition, see car_static_a.yaml)
+  observation: [ultrasonic, collision_case, last_action]
   # true: a Dict observation {observation, views}; false: the observation vector alone (a Box, no images)
   views_in_obs: true

@@ -28,6 +28,9 @@ params:
   # ground_truth: the simulator decides "target seen"; external: a TargetDetector (CNN1) transform does
   success_source: ground_truth
   operator: null
-  observation: [ultrasonic, collision_case]
+  # the agent's inputs; last_action (the macro action just taken) is our addition: with C_c and the ultrasonic
+  # reading alone, "just backed off from the barrier" and "just turned into the corridor" look the same, and the
+  # critic learnt to back off (success 0.16 after DRL; 1.00 with it, n = 50, `python train.py`)
+  observation: [ultrasonic, collision_case, last_action]
   # true: a Dict observation {observation, views}; false: the observation vector alone (a Box, no images)
   views_in_obs: true

@@ -28,6 +28,7 @@ params:
   # ground_truth: the simulator decides "target seen"; external: a TargetDetector (CNN1) transform does
   success_source: ground_truth
   operator: null
-  observation: [ultrasonic, collision_case]
+  # the agent's inputs (last_action: our addition, see car_static_a.yaml)
+  observation: [ultrasonic, collision_case, last_action]
   # true: a Dict observation {observation, views}; false: the observation vector alone (a Box, no images)
   views_in_obs: true

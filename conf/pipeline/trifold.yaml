@@ -29,8 +29,11 @@ pipeline:
     loss: ssl
     lr: 1.0e-3
     tau: 0.1
-    batch_size: 1
+    # 32 as in the DRL phase (paper: 1); with 1, each update sees one state, mostly "nothing ahead"
+    batch_size: 32
     actor_every: 2
+    # our addition to eq. 2 (losses/ssl.py): + weight * (a_p - a_r)^2, the "labeled examples" of §2.3; 0 = eqs. 1-3
+    imitation_weight: 1.0
     # updates start once the buffer holds this many experiences
     warmup: 1
     # the real action a_r: drawn at random from these for each collision case C_c (0 = nothing ahead)
@@ -40,15 +43,20 @@ pipeline:
       "2": [left]
       "3": [right]
       "4": [back]
-    level: {rule: step, step: 0.1, top: 1.0, T: 10, agreement: quality, tolerance: 0.05, stop: true}
+    # agreement: real and predicted actions pick the same macro action on the whole batch ("matching real and
+    # predicted actions", §2.3); quality = |Q_r - Q_p| <= tolerance
+    level: {rule: step, step: 0.1, top: 1.0, T: 10, agreement: action, tolerance: 0.05, stop: true}
     budget: {steps: 400, episodes: null}
   usl:
     loss: usl
     lr: 1.0e-3
     gamma: 0.9
     tau: 0.1
-    batch_size: 1
+    batch_size: 32
     actor_every: 2
+    # as in SSL (losses/twin.py): without reward the critics cannot rank actions, and eq. 7 alone moved the SSL
+    # actor from 0.95 to 0.15 success in 23 updates; the term keeps it near the replayed (SSL-labelled) actions
+    imitation_weight: 1.0
     warmup: 1
     exploration_sigma: 0.2
     # Q_p = pi(C_c, a_p) as eq. 5 writes it, or the action taken

@@ -19,6 +19,11 @@ class SSLLoss(TwinLossBase):
       detached, so this trains the predicted critic only.
     - eq. 2, ``loss_actor`` = −1/N Σ π_ϕ(C_c, μ_φ(C_c)), with the critic's weights detached: the actor only.
     - eq. 3, after the optimiser step: ϕ' ← τϕ + (1 − τ)ϕ' (:meth:`soft_update`), τ = 0.1 in the paper.
+    - ``imitation_weight`` λ (our addition; 0 = eqs. 1–3 exactly): ``loss_actor`` += λ · 1/N Σ (a_p − a_r)².
+      Why: eqs. 1–2 give the actor no signal towards a_r (eq. 2 climbs a critic that eq. 1 fits to the quality of
+      a *different* action), yet §2.3 says SSL learns "from labeled examples" with "clear instructions on the
+      actions it should perform" and moves on when "real and predicted actions" match. Without the term the
+      SSL actor stays wherever its initial weights point (measured: 0 % success after SSL on arena (a)).
 
     Diagnostics: ``q_real``, ``q_predicted`` (batch means), ``quality_gap`` = mean |Q_r − Q_p| and
     ``action_agreement`` = share of the batch where a_r and a_p fall in the same of ``n_actions`` macro-action
@@ -28,8 +33,8 @@ class SSLLoss(TwinLossBase):
     _pairs = (("real_critic", "critic"),)
 
     def __init__(self, actor: TensorDictModuleBase, critic: TensorDictModuleBase, real_critic: TensorDictModuleBase,
-                 tau: float = 0.1, n_actions: int = 4) -> None:
-        super().__init__(tau)
+                 tau: float = 0.1, n_actions: int = 4, imitation_weight: float = 0.0) -> None:
+        super().__init__(tau, imitation_weight)
         self.actor = actor
         self.critic = critic
         self.real_critic = freeze_(real_critic)
@@ -45,9 +50,11 @@ class SSLLoss(TwinLossBase):
         with detached(self.critic):
             q_actor = self._q(self.critic, obs, a_pred)
         agree = (action_bins(a_real, self.n_actions) == action_bins(a_pred.detach(), self.n_actions)).float()
+        loss_actor, imitation = self._actor_loss(q_actor, a_pred, a_real)
         return TensorDict({
             "loss_critic": ((q_real - q_pred) ** 2).mean(),
-            "loss_actor": -q_actor.mean(),
+            "loss_actor": loss_actor,
+            "imitation": imitation,
             "q_real": q_real.mean(),
             "q_predicted": q_pred.detach().mean(),
             "quality_gap": (q_real - q_pred.detach()).abs().mean(),

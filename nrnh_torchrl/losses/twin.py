@@ -65,11 +65,25 @@ class TwinLossBase(LossModule):
     # (real, predicted) attribute pairs that soft_update ties together
     _pairs: tuple[tuple[str, str], ...] = ()
 
-    def __init__(self, tau: float) -> None:
+    def __init__(self, tau: float, imitation_weight: float = 0.0) -> None:
         super().__init__()
         if not 0.0 < float(tau) <= 1.0:
             raise ValueError(f"tau={tau!r} is invalid; allowed: a number in (0, 1]")
+        if not float(imitation_weight) >= 0.0:
+            raise ValueError(f"imitation_weight={imitation_weight!r} is invalid; allowed: a number >= 0")
         self.tau = float(tau)
+        self.imitation_weight = float(imitation_weight)
+
+    def _actor_loss(self, q_actor: torch.Tensor, a_pred: torch.Tensor,
+                    a_ref: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """−mean Q_p (eqs. 2, 7, 12) plus ``imitation_weight`` × mean (a_p − a_ref)²; returns (loss, imitation).
+
+        The imitation term is our addition (0 = the paper's equations): without reward the critics cannot rank
+        actions, so climbing Q_p alone moves the actor anywhere; the term keeps it near the replayed actions,
+        the labelled safe actions of SSL (as TD3+BC does for offline RL).
+        """
+        imitation = ((a_pred - a_ref) ** 2).mean()
+        return -q_actor.mean() + self.imitation_weight * imitation, imitation.detach()
 
     def soft_update(self) -> None:
         """Move every real network towards its predicted twin (called after the optimiser steps)."""

@@ -21,6 +21,8 @@ class TwinTDLoss(TwinLossBase):
 
     ``mask_terminal`` (not in the paper's equations): a transition that ends the episode (target seen) has no
     next state, so its bootstrap term γQ_r is dropped; ``false`` keeps the equations literally.
+    ``imitation_weight`` (not in the paper; 0 = eqs. 7 and 12 as printed) adds λ · (a_p − a)² on the replayed
+    action a to the actor loss (:meth:`TwinLossBase._actor_loss`).
     """
 
     _pairs = (("real_critic", "critic"), ("real_actor", "actor"))
@@ -28,8 +30,9 @@ class TwinTDLoss(TwinLossBase):
 
     def __init__(self, actor: TensorDictModuleBase, critic: TensorDictModuleBase, real_actor: TensorDictModuleBase,
                  real_critic: TensorDictModuleBase, gamma: float = 0.9, tau: float = 0.1,
-                 critic_action: str = "predicted", mask_terminal: bool = True) -> None:
-        super().__init__(tau)
+                 critic_action: str = "predicted", mask_terminal: bool = True,
+                 imitation_weight: float = 0.0) -> None:
+        super().__init__(tau, imitation_weight)
         if not 0.0 <= float(gamma) <= 1.0:
             raise ValueError(f"gamma={gamma!r} is invalid; allowed: a number in [0, 1]")
         self.actor = actor
@@ -52,13 +55,15 @@ class TwinTDLoss(TwinLossBase):
             if self.uses_reward:
                 target = self._next(tensordict, k.reward).reshape(q_real.shape) + bootstrap
         a_pred = self._action(self.actor, obs)
-        a_critic = a_pred.detach() if self.critic_action == "predicted" else tensordict.get(k.action)
-        q_pred = self._q(self.critic, obs, a_critic)
+        a_taken = tensordict.get(k.action)
+        q_pred = self._q(self.critic, obs, a_pred.detach() if self.critic_action == "predicted" else a_taken)
         with detached(self.critic):
             q_actor = self._q(self.critic, obs, a_pred)
+        loss_actor, imitation = self._actor_loss(q_actor, a_pred, a_taken)
         return TensorDict({
             "loss_critic": ((q_pred - target) ** 2).mean(),
-            "loss_actor": -q_actor.mean(),
+            "loss_actor": loss_actor,
+            "imitation": imitation,
             "q_real": q_real.mean(),
             "q_predicted": q_pred.detach().mean(),
             "td_error": (q_pred.detach() - target).abs().mean(),

@@ -1,18 +1,19 @@
-# Static arena (a) of NRNH-AR Fig. 7, where SSL, USL and DRL are trained. The figure gives no dimensions: this is
-# our 2 × 2 m block arena with the same roles (start at one corner, target behind a barrier at the opposite side).
-# Format: envs/car_layouts.py.
+# Static arena (a) of NRNH-AR Fig. 7, where SSL, USL and DRL are trained. Fig. 7 gives no dimensions; Fig. 8
+# gives the search: forward, forward, blocked with C_c = 3 ([1 1 0]) -> turn right, forward, blocked -> CNN1 sees
+# the cube in a side view. This 1.6 × 1.6 m arena reproduces that shape: the car starts in the lower-left
+# corner facing the barrier, the corridor under it leads right, and the cube stands beyond the barrier's end.
+# Measured ceilings, 30 steps (`python -m envs.car_scripted car_static_a --episodes 100`): a memoryless rule of
+# C_c (forward while free, turn right when both sides are free) 97 %, SSL's safe-random actions 97 %, uniformly
+# random actions 36 %. The first session's harder 2 × 2 m maze is `car_maze_a`. Format: envs/car_layouts.py.
 name: car_static_a
-arena_size: 2.0
+arena_size: 1.6
 wall_height: 0.30
 wall_thickness: 0.05
 block_height: 0.15
 blocks:
-  - {center: [0.95, 0.80], size: [0.90, 0.10]}
-  - {center: [0.45, 1.40], size: [0.10, 0.60]}
-  - {center: [1.45, 1.35], size: [0.10, 0.70]}
-  - {center: [1.05, 1.70], size: [0.40, 0.10]}
+  - {center: [0.55, 0.95], size: [1.10, 0.10]}
 start:
-  regions: [{low: [0.25, 0.25], high: [0.70, 0.50]}]
-  heading_deg: [0.0, 90.0]
+  regions: [{low: [0.15, 0.15], high: [0.40, 0.35]}]
+  heading_deg: [75.0, 105.0]
 target:
-  regions: [{low: [1.60, 1.55], high: [1.85, 1.85]}]
+  regions: [{low: [1.20, 0.75], high: [1.45, 1.00]}]
