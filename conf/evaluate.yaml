@@ -14,6 +14,9 @@ episodes: null
 seed: 99
 # processes evaluating configurations at once; auto = os.cpu_count()
 workers: auto
+# envs each worker steps in lockstep with one batched policy call (nrnh_torchrl/evaluation/batched.py); every
+# episode has its own reset seed, so results do not depend on this or on workers
+envs_per_worker: 8
 # run only these configuration ids (null = all of the suite), e.g. only=[ZS-A1,ZS-A2]
 only: null
 # env params written into every configuration after the suite's own, e.g. env_params={max_steps:600}

@@ -63,6 +63,22 @@ def test_without_views_the_observation_is_the_vector_alone():
         torch_env.close()
 
 
+def test_last_action_feature_is_the_one_hot_of_the_action_just_taken():
+    env = CarSearchEnv(views_in_obs=False, observation=["ultrasonic", "last_action"], camera_trigger="never",
+                       actions=["left", "forward", "back"], success_source="external")
+    try:
+        obs, _ = env.reset(seed=0)
+        assert obs.shape == (5,) and obs[1:].tolist() == [0.0] * 4  # nothing done yet
+        obs, *_ = env.step(2)  # "back", third of the configured actions, is slot 3 of forward/left/right/back
+        assert obs[1:].tolist() == [0.0, 0.0, 0.0, 1.0]
+        obs, *_ = env.step(0)
+        assert obs[1:].tolist() == [0.0, 1.0, 0.0, 0.0]
+        obs, _ = env.reset(seed=1)
+        assert obs[1:].tolist() == [0.0] * 4
+    finally:
+        env.close()
+
+
 @pytest.mark.parametrize("name", ["car_static_b", "dynamic"])
 def test_torchrl_check_env_specs_through_make_env(name):
     cfg = compose_cfg([f"env={name}", "reward=nrnh"])

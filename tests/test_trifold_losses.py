@@ -85,6 +85,25 @@ def test_drl_loss_matches_eq_12_on_the_taken_action_and_masks_terminal_states():
     assert literal["loss_critic"].item() == pytest.approx((Q_P - (10.0 + 0.9 * q_r)) ** 2, rel=1e-6)
 
 
+@pytest.mark.parametrize("make", [
+    lambda w: SSLLoss(_actor(0.5), _critic(1.0, 2.0), _critic(0.5, 1.0), imitation_weight=w),
+    lambda w: _twin(USLLoss, imitation_weight=w),
+    lambda w: _twin(NRNHDRLLoss, imitation_weight=w),
+])
+def test_imitation_term_adds_weight_times_squared_gap_to_the_replayed_action(make):
+    # a_r (the replayed action) = 0.5, a_p = tanh(0.5); 0 keeps the paper's actor loss exactly
+    plain, pulled = make(0.0)(_batch()), make(3.0)(_batch())
+    gap = (A_P - 0.5) ** 2
+    assert plain["loss_actor"].item() == pytest.approx(-Q_P, rel=1e-6)
+    assert pulled["loss_actor"].item() == pytest.approx(-Q_P + 3.0 * gap, rel=1e-6)
+    assert pulled["imitation"].item() == pytest.approx(gap, rel=1e-6)
+    loss = make(3.0)
+    loss(_batch())["loss_actor"].backward()
+    assert {n for n, g in _grads(loss).items() if g} == {n for n in _grads(loss) if n.startswith("actor.")}
+    with pytest.raises(ValueError, match="imitation_weight=-1.0 is invalid; allowed: a number >= 0"):
+        make(-1.0)
+
+
 def _grads(module: nn.Module) -> dict[str, bool]:
     return {n: p.grad is not None and bool(p.grad.abs().sum() > 0) for n, p in module.named_parameters()}
 

@@ -11,15 +11,18 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+import gymnasium as gym
 from tensordict.nn import TensorDictModuleBase
 from torchrl.envs import EnvBase
 
+from nrnh_torchrl.envs import gym_unwrapped
+from nrnh_torchrl.evaluation.batched import episode_seeds, play_batched, spare_envs
+from nrnh_torchrl.evaluation.direct import DirectPolicy
 from nrnh_torchrl.evaluation.failures import FailureRules, classify_failure, count_failures
 from nrnh_torchrl.evaluation.metrics import Episode, summarize
 from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint, restore_agent
-from nrnh_torchrl.evaluation.rollout import map_episodes
 from nrnh_torchrl.evaluation.suites import SuiteEntry
-from nrnh_torchrl.evaluation.trajectories import Trajectory, play_recorded, save_trajectories
+from nrnh_torchrl.evaluation.trajectories import Trajectory, save_trajectories
 
 TRAJECTORY_DIR = "trajectories"
 
@@ -34,6 +37,7 @@ class EvalTask:
     out_dir: str
     rules: FailureRules = FailureRules()
     save_trajectories: bool = True
+    envs_per_worker: int = 8
 
 
 def episode_metrics(pairs: Sequence[tuple[Episode, Trajectory]], rules: FailureRules) -> dict:
@@ -52,10 +56,12 @@ def episode_metrics(pairs: Sequence[tuple[Episode, Trajectory]], rules: FailureR
 
 def evaluate_policy(
     env: EnvBase, policy: TensorDictModuleBase, episodes: int, seed: int, rules: FailureRules,
-    term_names: Sequence[str] = (),
+    term_names: Sequence[str] = (), spares: Sequence[gym.Env] = (),
 ) -> tuple[dict, list[Trajectory]]:
-    """Deterministic recorded episodes of ``policy`` on ``env`` from ``seed``: (metrics, trajectories)."""
-    pairs = map_episodes(env, episodes, seed, lambda e: play_recorded(e, policy, term_names))
+    """Deterministic recorded episodes of ``policy`` on ``env`` (plus ``spares``, simulators of the same config,
+    stepped alongside), each reset with its seed from ``seed``: (metrics, trajectories)."""
+    pairs = play_batched([gym_unwrapped(env), *spares], DirectPolicy.for_env(policy, env),
+                         episode_seeds(seed, episodes), term_names)
     return episode_metrics(pairs, rules), [t for _, t in pairs]
 
 
@@ -72,10 +78,12 @@ def run_evaluation_task(task: EvalTask) -> dict:
     """Evaluate one configuration (runs in a worker process)."""
     t0 = time.perf_counter()
     entry = task.entry
-    agent = restore_agent(resolve_checkpoint(task.checkpoint), entry.env, entry.seed)
+    ckpt = resolve_checkpoint(task.checkpoint)
+    agent = restore_agent(ckpt, entry.env, entry.seed)
     try:
-        stats, trajectories = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,
-                                              agent.term_names)
+        with spare_envs(entry.env, ckpt.config.get("reward"), min(task.envs_per_worker, task.episodes) - 1) as spares:
+            stats, trajectories = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,
+                                                  agent.term_names, spares)
     finally:
         agent.env.close()
     path = write_trajectories(task.out_dir, entry.id, trajectories) if task.save_trajectories else None

@@ -44,16 +44,27 @@ class DirectPolicy:
             norm = norm.to_observation_norm()
         return cls(policy, norm.loc.detach().clone(), norm.scale.detach().clone(), discrete)
 
+    def _act(self, x: torch.Tensor) -> torch.Tensor:
+        if self.loc is not None:
+            x = (x - self.loc) / self.scale
+        return self.policy(TensorDict({OBS_KEY: x}, batch_size=x.shape[:-1]))["action"]
+
     def __call__(self, obs: np.ndarray | dict) -> np.ndarray | int:
         if isinstance(obs, dict):
             obs = obs[OBS_KEY]
-        x = torch.as_tensor(obs, dtype=torch.float32)
-        if self.loc is not None:
-            x = (x - self.loc) / self.scale
-        action = self.policy(TensorDict({OBS_KEY: x}, batch_size=[]))["action"]
+        action = self._act(torch.as_tensor(obs, dtype=torch.float32))
         if self.discrete:
             return int(action.argmax()) if action.ndim and action.shape[-1] > 1 else int(action)
         return action.numpy()
+
+    def batch(self, observations: Sequence[np.ndarray | dict]) -> list[np.ndarray | int]:
+        """One policy call for several envs' observations; one env action per observation."""
+        rows = [o[OBS_KEY] if isinstance(o, dict) else o for o in observations]
+        action = self._act(torch.as_tensor(np.stack(rows), dtype=torch.float32))
+        if self.discrete:
+            idx = action.argmax(-1) if action.ndim > 1 and action.shape[-1] > 1 else action.reshape(-1)
+            return [int(i) for i in idx]
+        return list(action.numpy())
 
 
 def run_direct_episodes(

@@ -21,6 +21,7 @@ from torchrl.collectors import Collector
 from torchrl.envs.utils import ExplorationType
 
 from nrnh_torchrl.envs import make_env, obs_normalizer
+from nrnh_torchrl.evaluation.batched import spare_envs
 from nrnh_torchrl.evaluation.config_eval import entry_fields, evaluate_policy, write_trajectories
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, resolve_checkpoint, restore_agent
@@ -43,6 +44,7 @@ class WarmUpTask:
     settings: dict = field(default_factory=dict)
     rules: FailureRules = FailureRules()
     save_trajectories: bool = True
+    envs_per_worker: int = 8
 
 
 def finetune_config(ckpt_cfg: Mapping, entry: SuiteEntry, settings: Mapping) -> dict:
@@ -112,9 +114,11 @@ def run_warm_up_task(task: WarmUpTask) -> dict:
     entry, out = task.entry, Path(task.out_dir)
     ckpt = resolve_checkpoint(task.checkpoint)
     agent = restore_agent(ckpt, entry.env, entry.seed)
+    n_spares = min(task.envs_per_worker, task.episodes) - 1
     try:
-        before, before_traj = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,
-                                              agent.term_names)
+        with spare_envs(entry.env, ckpt.config.get("reward"), n_spares) as spares:
+            before, before_traj = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,
+                                                  agent.term_names, spares)
     finally:
         agent.env.close()
     phase, facts = fine_tune(ckpt, entry, task.settings, out / WARM_UP_DIR / entry.id)
@@ -124,8 +128,9 @@ def run_warm_up_task(task: WarmUpTask) -> dict:
         if src is not None and dst is not None:
             dst.load_state_dict(src.state_dict())
             dst.freeze()
-        after, after_traj = evaluate_policy(env, phase.parts.eval_policy, task.episodes, int(entry.after_seed),
-                                            task.rules, phase.term_names)
+        with spare_envs(entry.env, ckpt.config.get("reward"), n_spares) as spares:
+            after, after_traj = evaluate_policy(env, phase.parts.eval_policy, task.episodes, int(entry.after_seed),
+                                                task.rules, phase.term_names, spares)
     finally:
         env.close()
     if task.save_trajectories:

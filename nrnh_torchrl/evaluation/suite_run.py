@@ -33,8 +33,11 @@ WARM_UP_KEYS = ("gradient_steps", "replay_start", "fill_frames", "utd_ratio", "f
 
 def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path) -> list:
     rules = FailureRules.from_cfg(cfg.get("failures"))
+    batch = cfg.get("envs_per_worker", 8)
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
+        raise ConfigError(f"envs_per_worker={batch!r} is invalid; allowed: an integer >= 1")
     common = dict(checkpoint=checkpoint, episodes=suite.episodes, out_dir=str(out_dir), rules=rules,
-                  save_trajectories=bool(cfg.get("trajectories", True)))
+                  save_trajectories=bool(cfg.get("trajectories", True)), envs_per_worker=batch)
     if suite.kind == "warm_up":
         settings = {k: suite.settings[k] for k in WARM_UP_KEYS}
         return [WarmUpTask(entry=e, settings=settings, **common) for e in suite.entries]
@@ -76,7 +79,8 @@ def run_suite(cfg: Mapping, out_dir: Path) -> dict:
     result = {
         "suite": suite.name, "kind": suite.kind, "checkpoint": str(ckpt.path), "checkpoint_frames": ckpt.frames,
         "trained_env": train_cfg["env"]["name"], "algo": train_cfg["algo"]["name"], "seed": cfg["seed"],
-        "episodes": suite.episodes, "workers": workers, "wall_time_s": time.perf_counter() - t0,
+        "episodes": suite.episodes, "workers": workers, "envs_per_worker": tasks[0].envs_per_worker,
+        "wall_time_s": time.perf_counter() - t0,
         "settings": suite.settings, "configurations": rows,
     }
     tmp = out_dir / "results.json.tmp"

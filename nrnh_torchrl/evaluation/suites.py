@@ -10,7 +10,8 @@ with ``index`` the configuration's row in its table (Table 7 or 8), ``suite_slot
 Table 8 and 2 for the checkpoint's own env, and ``phase`` 0 for evaluation, 1 for the fresh seeds after
 warm-up and 2 for the warm-up training env. Each configuration thus has its own stream of starts and
 layouts; a warm-up configuration's "before" episodes are those of its zero-shot configuration, and the
-episodes inside one configuration differ because the env is seeded once and then resets draw on.
+episodes inside one configuration differ because each is reset with its own seed drawn from the configuration's
+(``evaluation.batched.episode_seeds``).
 """
 
 from __future__ import annotations

@@ -12,15 +12,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from pathlib import Path
 
+import gymnasium as gym
 import numpy as np
-from tensordict.nn import TensorDictModuleBase
-from torchrl.envs import EnvBase
 
-from nrnh_torchrl.envs import gym_unwrapped
-from nrnh_torchrl.evaluation.direct import DirectPolicy
 from nrnh_torchrl.evaluation.failures import path_length
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
-from nrnh_torchrl.evaluation.rollout import MAX_EVAL_STEPS
 
 
 @dataclass(frozen=True)
@@ -43,17 +39,16 @@ class Trajectory:
         return path_length(self.positions)
 
 
-def _cylinder_centres(env: EnvBase) -> np.ndarray:
-    layout = getattr(gym_unwrapped(env), "layout", None)
+def _cylinder_centres(g: gym.Env) -> np.ndarray:
+    layout = getattr(g, "layout", None)
     if layout is None or not layout.cylinders:
         return np.zeros((0, 2), dtype=np.float32)
     return np.asarray(layout.motion.positions(), dtype=np.float32).reshape(-1, 2)
 
 
-def _scene(env: EnvBase) -> dict:
+def _scene(g: gym.Env) -> dict:
     """Arena size, goal, success radius and boxes of the current episode (zeros for envs without a scene)."""
-    unwrapped = gym_unwrapped(env)
-    cfg, layout = getattr(unwrapped, "config", None), getattr(unwrapped, "layout", None)
+    cfg, layout = getattr(g, "config", None), getattr(g, "layout", None)
     boxes = [(*b.center, *b.half_extents) for b in layout.boxes] if layout is not None else []
     radii = [c.radius for c in layout.cylinders] if layout is not None else []
     return {
@@ -65,38 +60,32 @@ def _scene(env: EnvBase) -> dict:
     }
 
 
-def play_recorded(
-    env: EnvBase, policy: TensorDictModuleBase, term_names: Sequence[str] = ()
-) -> tuple[Episode, Trajectory]:
-    """One episode (reset included) with its trajectory; use inside ``rollout.map_episodes``.
+class EpisodeRecorder:
+    """Collects one episode of a gymnasium env (call right after its reset), then gives (Episode, Trajectory)."""
 
-    Steps the gymnasium env directly (``evaluation.direct``): same policy, same frozen statistics, same env
-    stream as a TorchRL rollout, without its per-step wrapper cost.
-    """
-    act = DirectPolicy.for_env(policy, env)
-    g = gym_unwrapped(env)
-    obs, info = g.reset()
-    scene = _scene(env)
-    positions, distances, cylinders = [info.get("position", (0.0, 0.0))], [info.get("goal_distance", 0.0)], []
-    cylinders.append(_cylinder_centres(env))
-    ret, length, done = 0.0, 0, False
-    while not done and length < MAX_EVAL_STEPS:
-        obs, reward, terminated, truncated, info = g.step(act(obs))
-        ret += float(reward)
-        length += 1
-        done = terminated or truncated
-        positions.append(info.get("position", (0.0, 0.0)))
-        distances.append(info.get("goal_distance", 0.0))
-        cylinders.append(_cylinder_centres(env))
-    terms = None
-    if term_names and "episode_reward_terms" in info:
-        terms = dict(zip(term_names, np.asarray(info["episode_reward_terms"]).tolist(), strict=True))
-    episode = Episode(ret=ret, length=length, terms=terms,
-                      outcome=outcome_of(bool(info.get("success", False)), bool(info.get("collision", False))))
-    traj = Trajectory(positions=np.asarray(positions, dtype=np.float32).reshape(-1, 2),
-                      goal_distance=np.asarray(distances, dtype=np.float32).reshape(-1), hit=int(info.get("hit", 0)),
-                      cylinders=np.stack(cylinders), **scene)
-    return episode, traj
+    def __init__(self, g: gym.Env, info: dict) -> None:
+        self.g, self.scene = g, _scene(g)
+        self.positions, self.distances = [info.get("position", (0.0, 0.0))], [info.get("goal_distance", 0.0)]
+        self.cylinders = [_cylinder_centres(g)]
+        self.ret, self.length = 0.0, 0
+
+    def step(self, reward: float, info: dict) -> None:
+        self.ret += float(reward)
+        self.length += 1
+        self.positions.append(info.get("position", (0.0, 0.0)))
+        self.distances.append(info.get("goal_distance", 0.0))
+        self.cylinders.append(_cylinder_centres(self.g))
+
+    def finish(self, info: dict, term_names: Sequence[str] = ()) -> tuple[Episode, Trajectory]:
+        terms = None
+        if term_names and "episode_reward_terms" in info:
+            terms = dict(zip(term_names, np.asarray(info["episode_reward_terms"]).tolist(), strict=True))
+        episode = Episode(ret=self.ret, length=self.length, terms=terms,
+                          outcome=outcome_of(bool(info.get("success", False)), bool(info.get("collision", False))))
+        traj = Trajectory(positions=np.asarray(self.positions, dtype=np.float32).reshape(-1, 2),
+                          goal_distance=np.asarray(self.distances, dtype=np.float32).reshape(-1),
+                          hit=int(info.get("hit", 0)), cylinders=np.stack(self.cylinders), **self.scene)
+        return episode, traj
 
 
 def save_trajectories(path: Path, trajectories: Sequence[Trajectory]) -> Path:
