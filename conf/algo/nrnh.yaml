@@ -20,5 +20,7 @@ exploration_sigma: 0.2
 critic_action: taken
 # drop the bootstrap term after the target is seen (the equations have no terminal case)
 mask_terminal: true
-# lambda * (a_p - a_taken)^2 added to eq. 12's actor loss (losses/twin.py); 0 = the paper's DRL phase
-imitation_weight: 0.0
+# lambda * (a_p - a_taken)^2 added to eq. 12's actor loss (losses/twin.py; as in SSL and USL); 0 = the paper's DRL
+# phase. Why 1: the critic handed over from USL knows no reward yet, and climbing it alone spoilt the pre-trained
+# actor for the first ~30 DRL episodes (car_static_a, seed 1: 41 of 60 training episodes successful with 0, 55 with 1)
+imitation_weight: 1.0

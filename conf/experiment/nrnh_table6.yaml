@@ -25,6 +25,9 @@ nrnh_table6:
     TD3: {algo: td3, phases: [drl]}
     SAC: {algo: sac, phases: [drl]}
     NRNH-AR: {algo: nrnh, phases: [ssl, usl, drl]}
+    # NRNH-AR with eq. 12's actor loss as printed (no imitation term in the DRL phase); `overrides` are more
+    # train.py overrides for one method's runs
+    NRNH-AR-eq12: {algo: nrnh, phases: [ssl, usl, drl], overrides: [algo.imitation_weight=0.0]}
     DDPG-m: {algo: ddpg, phases: [ssl, usl, drl]}
     TD3-m: {algo: td3, phases: [ssl, usl, drl]}
     SAC-m: {algo: sac, phases: [ssl, usl, drl]}

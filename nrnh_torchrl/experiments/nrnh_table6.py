@@ -50,6 +50,7 @@ def run_overrides(job: Mapping, method: str, env: str, seed: int, run_dir: Path,
             f"logger={logger}", f"pipeline.drl.budget.episodes={int(job['drl_episodes'])}",
             f"eval.episodes={int(job['eval_episodes'])}", f"hydra.run.dir={run_dir}"]
     args += _flatten("algo", job["algo_overrides"].get(algo) or {})
+    args += [str(a) for a in spec.get("overrides") or []]
     args += [str(a) for a in job.get("extra_overrides") or []]
     if cnn2_dir is None:
         args.append("pipeline.perception.cnn2_in_loop=false")
