@@ -43,8 +43,8 @@ def run_width(width: int, seeds: list[int], episodes: int, models_dir: str, out:
     """NRNH-AR over ``seeds`` at hidden width ``width``; returns the wall time (s)."""
     args = ["+experiment=nrnh_table6", f"nrnh_table6.output_dir={out}", f"nrnh_table6.models_dir={models_dir}",
             f"nrnh_table6.seeds=[{','.join(map(str, seeds))}]", f"nrnh_table6.drl_episodes={episodes}",
-            "nrnh_table6.methods={NRNH-AR:{algo:nrnh,phases:[ssl,usl,drl]}}", "nrnh_table6.extra_envs={}",
-            f"nrnh_table6.extra_overrides=[algo.hidden_sizes=[{width},{width}]]", f"hydra.run.dir={out}"]
+            "nrnh_table6.run_methods=[NRNH-AR]", "nrnh_table6.extra_envs=null",
+            f"nrnh_table6.extra_overrides=['algo.hidden_sizes=[{width},{width}]']", f"hydra.run.dir={out}"]
     t0 = time.perf_counter()
     subprocess.run([sys.executable, str(ROOT / "train.py"), *args], check=True, stdout=subprocess.DEVNULL)
     return time.perf_counter() - t0

@@ -31,6 +31,8 @@ nrnh_table6:
     DDPG-m: {algo: ddpg, phases: [ssl, usl, drl]}
     TD3-m: {algo: td3, phases: [ssl, usl, drl]}
     SAC-m: {algo: sac, phases: [ssl, usl, drl]}
+  # run only these of `methods` (null = all), e.g. run_methods=[NRNH-AR]
+  run_methods: null
   # the paper's §3.1 hyper-parameters for every method ("the same set ... across all three learning phases"):
   # lr 1e-3, gamma 0.9, tau 0.1, policy delay 2, replay 10 000, 250-200 networks; DRL batch 32, not the paper's 1
   # (see conf/algo/nrnh.yaml: with 1 the DRL phase never found the target in 150 episodes)

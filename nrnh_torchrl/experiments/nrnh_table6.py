@@ -68,7 +68,10 @@ def _run(args: list[str], log_path: Path) -> int:
 def _check(job: Mapping) -> None:
     if not job["seeds"] or not job["methods"]:
         raise ConfigError("nrnh_table6.seeds and nrnh_table6.methods must be non-empty")
-    for name, spec in job["extra_envs"].items():
+    unknown = [m for m in job.get("run_methods") or [] if m not in job["methods"]]
+    if unknown:
+        raise ConfigError(f"nrnh_table6.run_methods names unknown methods {unknown}; allowed: {list(job['methods'])}")
+    for name, spec in (job["extra_envs"] or {}).items():
         if spec["method"] not in job["methods"]:
             raise ConfigError(f"nrnh_table6.extra_envs.{name}.method={spec['method']!r} is not one of "
                               f"{list(job['methods'])}")
@@ -93,8 +96,10 @@ def nrnh_table6_job(cfg: DictConfig) -> dict:
     else:
         cnn2_dir = None
     base_env = plain["env"]["name"]
-    runs = [(m, base_env, s, "table6") for m in job["methods"] for s in job["seeds"]]
-    runs += [(spec["method"], spec["env"], s, name) for name, spec in job["extra_envs"].items() for s in job["seeds"]]
+    methods = job.get("run_methods") or list(job["methods"])
+    runs = [(m, base_env, s, "table6") for m in methods for s in job["seeds"]]
+    runs += [(spec["method"], spec["env"], s, name) for name, spec in (job["extra_envs"] or {}).items()
+             for s in job["seeds"]]
     commands = {}
 
     def one(run: tuple[str, str, int, str]) -> tuple[tuple, int]:

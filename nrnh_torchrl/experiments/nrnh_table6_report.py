@@ -120,7 +120,7 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
     paper = job["paper"]
     rows = [_row(m, table[m], job, paper.get(m)) for m in job["methods"] if m in table]
     extra = [{"group": g, **_row(spec["method"], by_group[g][spec["method"]], job, paper.get(g))}
-             for g, spec in job["extra_envs"].items() if spec["method"] in by_group.get(g, {})]
+             for g, spec in (job["extra_envs"] or {}).items() if spec["method"] in by_group.get(g, {})]
     t4 = _table4(table.get("NRNH-AR", []))
     lines = ["# NRNH-AR Table 6 (ours beside the paper's)", "",
              f"{len(job['seeds'])} seeds, {job['drl_episodes']} DRL episodes of at most 30 steps each; "
