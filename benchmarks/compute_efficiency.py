@@ -118,7 +118,8 @@ def plot(rows: list[dict], path: Path) -> None:
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8))
     widths = [r["width"] for r in rows]
     sr = [r["success_rate"] for r in rows]
-    err = [[r["success_rate"] - r["success_ci"][0] for r in rows], [r["success_ci"][1] - r["success_rate"] for r in rows]]
+    err = [[r["success_rate"] - r["success_ci"][0] for r in rows],
+           [r["success_ci"][1] - r["success_rate"] for r in rows]]
     left.errorbar(widths, sr, yerr=err, marker="o", capsize=4)
     left.set_xscale("log", base=2)
     left.set(xlabel="hidden width (actor and critics [w, w])", ylabel="evaluation success (95 % Wilson)",
