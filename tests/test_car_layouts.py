@@ -18,7 +18,7 @@ GOOD = {
 
 
 @pytest.mark.parametrize("name", ["car_static_a", "car_static_b", "car_static_c", "car_dynamic", "car_maze_a",
-                                  "car_maze_dynamic"])
+                                  "car_maze_b", "car_maze_c", "car_maze_dynamic"])
 def test_bundled_layouts_load_and_leave_room_to_start_and_hide_the_target(name):
     layout = load_layout(name)
     assert layout.name == name and layout.arena_size in (1.6, 2.0) and layout.blocks

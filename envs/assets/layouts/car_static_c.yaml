@@ -1,23 +1,16 @@
-# Static arena (c) of NRNH-AR Fig. 7 (our design, see car_static_a.yaml): a cluttered room of short blocks with
-# two start areas and two target areas. Format: envs/car_layouts.py.
+# Static arena (c) of NRNH-AR Fig. 7 (our design): arena (a) turned a quarter turn anticlockwise — the barrier
+# stands up from the bottom wall, the car starts in the lower-right corner facing it and the cube waits beyond
+# its top end. Ceilings, 30 steps, n = 100: memoryless rule 99 %, safe-random 98 %, random 51 %. The first
+# session's (c) is `car_maze_c`. Format: envs/car_layouts.py.
 name: car_static_c
-arena_size: 2.0
+arena_size: 1.6
 wall_height: 0.30
 wall_thickness: 0.05
 block_height: 0.15
 blocks:
-  - {center: [0.60, 0.65], size: [0.30, 0.10]}
-  - {center: [1.30, 0.55], size: [0.10, 0.35]}
-  - {center: [0.95, 1.05], size: [0.25, 0.25]}
-  - {center: [0.45, 1.45], size: [0.10, 0.40]}
-  - {center: [1.50, 1.25], size: [0.35, 0.10]}
-  - {center: [1.05, 1.65], size: [0.30, 0.10]}
+  - {center: [0.65, 0.55], size: [0.10, 1.10]}
 start:
-  regions:
-    - {low: [0.25, 0.25], high: [0.50, 0.40]}
-    - {low: [1.55, 0.25], high: [1.75, 0.40]}
-  heading_deg: [45.0, 135.0]
+  regions: [{low: [1.25, 0.15], high: [1.45, 0.40]}]
+  heading_deg: [165.0, 195.0]
 target:
-  regions:
-    - {low: [0.20, 1.75], high: [0.40, 1.85]}
-    - {low: [1.65, 1.55], high: [1.85, 1.85]}
+  regions: [{low: [0.60, 1.20], high: [0.85, 1.45]}]
