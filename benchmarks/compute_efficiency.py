@@ -126,7 +126,7 @@ def plot(rows: list[dict], path: Path) -> None:
              ylim=(0, 1.05), title="NRNH-AR, car arena (a)")
     for r in rows:
         right.plot(range(1, len(r["train_curve"]) + 1), r["train_curve"], label=f"w = {r['width']}")
-    right.set(xlabel="DRL episode", ylabel=f"training success ({WINDOW}-episode window, mean of seeds)",
+    right.set(xlabel="DRL episode", ylabel=f"training success ({WINDOW}-ep. window)",
               ylim=(0, 1.05))
     right.legend()
     fig.tight_layout()

@@ -3,7 +3,8 @@
 Part 1 (ratio, measured in this run): the same configuration's episodes evaluated with ``envs_per_worker`` = 1
 and = K, alternating repeats; prints env steps/s of each and their ratio. Part 2 (``--study``): the full
 generalisation study (``zero_shot``, ``warm_up``, ``stress_sweep`` at their default episode counts) through
-``evaluate.py``'s own ``run_suite`` with both cores, and its wall time against the 20-minute target.
+``run_suites`` (evaluate.py's runner, the three suites in one pool of ``workers`` processes, warm-up tasks first),
+and its wall time against the 20-minute target.
 
     python benchmarks/eval_batching.py --checkpoint <run dir> [--episodes 24] [--k 8] [--repeats 2] [--study]
 """
@@ -25,7 +26,7 @@ from nrnh_torchrl.evaluation.batched import spare_envs
 from nrnh_torchrl.evaluation.config_eval import evaluate_policy
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint, restore_agent
-from nrnh_torchrl.evaluation.suite_run import run_suite
+from nrnh_torchrl.evaluation.suite_run import run_suites
 from nrnh_torchrl.evaluation.suites import expand_suite
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,16 +61,16 @@ def steps_per_second(ckpt_path: str, config_id: str, episodes: int, k: int) -> t
     return steps / wall, stats["success_rate"]
 
 
-def study(ckpt_path: str, k: int) -> dict[str, float]:
-    """Wall time (s) of each suite of the full study, run as ``evaluate.py`` runs it."""
-    times = {}
-    for name in STUDY:
-        cfg = composed(name, [f"checkpoint={ckpt_path}", f"envs_per_worker={k}", "plots=false"])
-        with tempfile.TemporaryDirectory() as out:
-            result = run_suite(cfg, Path(out))
-        times[name] = result["wall_time_s"]
-        print(f"  {name:<13} {len(result['configurations']):>3} configurations  {times[name]:8.1f} s", flush=True)
-    return times
+def study(ckpt_path: str, k: int) -> float:
+    """Wall time (s) of the full study, its three suites sharing one pool of worker processes (``run_suites``)."""
+    with tempfile.TemporaryDirectory() as out:
+        jobs = [(composed(name, [f"checkpoint={ckpt_path}", f"envs_per_worker={k}", "plots=false"]), Path(out) / name)
+                for name in STUDY]
+        results = run_suites(jobs)
+    for r in results:
+        print(f"  {r['suite']:<13} {len(r['configurations']):>3} configurations, "
+              f"{sum(c['wall_time_s'] for c in r['configurations']):8.1f} s of worker time", flush=True)
+    return results[0]["wall_time_s"]
 
 
 def main() -> None:
@@ -93,9 +94,9 @@ def main() -> None:
     print(f"| 1 | {one:.0f} |\n| {args.k} | {many:.0f} |\nratio {many / one:.2f}x (success {sr:.2f} both ways)")
     if args.study:
         t0 = time.perf_counter()
-        times = study(args.checkpoint, args.k)
+        pool = study(args.checkpoint, args.k)
         total = time.perf_counter() - t0
-        print(f"full study: {sum(times.values()) / 60:.1f} min in suites ({total / 60:.1f} min with set-up); "
+        print(f"full study: {pool / 60:.1f} min in the pool ({total / 60:.1f} min with set-up and reports); "
               f"target <= 20 min: {'met' if total <= 1200 else 'NOT met'}")
 
 

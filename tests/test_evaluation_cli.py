@@ -10,7 +10,7 @@ import torch
 from omegaconf import OmegaConf
 
 from nrnh_torchrl.errors import CheckpointError
-from nrnh_torchrl.evaluation.suite_run import run_suite
+from nrnh_torchrl.evaluation.suite_run import run_suite, run_suites
 from nrnh_torchrl.evaluation.suites import configuration_seed
 from nrnh_torchrl.evaluation.trajectories import load_trajectories
 from nrnh_torchrl.pipeline import run
@@ -78,6 +78,21 @@ def test_stress_sweep_report_has_axis_summary(trained, tmp_path):
     report = (tmp_path / "st" / "report.md").read_text()
     assert "Stress sweep by axis (Table 18)" in report and "| Arena size | 10 – 50 |" in report
     assert "50 m only" in report  # the thesis's Table 18 beside ours
+
+
+def test_suites_sharing_one_pool_give_each_suite_its_own_rows(trained, tmp_path):
+    zs = ["suite=zero_shot", "only=[ZS-A1]", "trajectories=false"]
+    st = ["suite=stress_sweep", "only=[ST-SZ-10]", "trajectories=false"]
+    cfgs = [OmegaConf.to_container(compose_cfg([*o, f"checkpoint={trained}", "workers=1", *SHORT],
+                                               config_name="evaluate"), resolve=True) for o in (st, zs)]
+    shared = run_suites([(cfgs[0], tmp_path / "st"), (cfgs[1], tmp_path / "zs")])
+    assert [r["suite"] for r in shared] == ["stress_sweep", "zero_shot"]
+    assert shared[0]["wall_time_s"] == shared[1]["wall_time_s"]  # one pool
+    alone = evaluate_in_process([*zs, f"checkpoint={trained}", "workers=1", *SHORT], tmp_path / "alone")
+    assert [r["id"] for r in shared[1]["configurations"]] == ["ZS-A1"]
+    assert [e["return"] for e in shared[1]["configurations"][0]["episodes"]] == \
+        [e["return"] for e in alone["configurations"][0]["episodes"]]
+    assert (tmp_path / "st" / "results.json").is_file() and (tmp_path / "zs" / "report.md").is_file()
 
 
 def test_trained_env_suite_uses_the_checkpoints_env(trained, tmp_path):

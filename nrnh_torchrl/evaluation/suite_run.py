@@ -10,7 +10,8 @@ import json
 import logging
 import os
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
@@ -20,7 +21,7 @@ from nrnh_torchrl.evaluation.config_eval import EvalTask, run_evaluation_task
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.finetune import WarmUpTask, run_warm_up_task
 from nrnh_torchrl.evaluation.parallel import map_tasks, resolve_workers
-from nrnh_torchrl.evaluation.policy_io import check_compatible, resolve_checkpoint
+from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, check_compatible, resolve_checkpoint
 from nrnh_torchrl.evaluation.report import phases, write_report
 from nrnh_torchrl.evaluation.suites import EVAL_SEED_BASE, Suite, expand_suite
 from nrnh_torchrl.learner import set_threads
@@ -56,8 +57,18 @@ def _log_metrics(cfg: Mapping, out_dir: Path, result: Mapping) -> None:
         logger.close()
 
 
-def run_suite(cfg: Mapping, out_dir: Path) -> dict:
-    """Evaluate every configuration of ``cfg["suite"]`` with the agent of ``cfg["checkpoint"]``."""
+@dataclass
+class _Prepared:
+    """One suite, expanded and checked, with its worker tasks."""
+
+    cfg: Mapping
+    suite: Suite
+    ckpt: LoadedCheckpoint
+    tasks: list
+    out_dir: Path
+
+
+def _prepare(cfg: Mapping, out_dir: Path) -> _Prepared:
     ckpt = resolve_checkpoint(cfg.get("checkpoint"))
     suite = expand_suite(cfg["suite"], cfg["seed"], cfg.get("episodes"), cfg.get("only"), cfg.get("env_params"),
                          checkpoint_env=ckpt.config["env"])
@@ -70,18 +81,22 @@ def run_suite(cfg: Mapping, out_dir: Path) -> dict:
         log.warning("training seeds of %s reach %d: they may overlap the evaluation seeds", ckpt.path, EVAL_SEED_BASE)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    tasks = _tasks(suite, cfg, str(ckpt.path.resolve()), out_dir)
-    workers = resolve_workers(cfg.get("workers", "auto"), len(tasks))
-    set_threads(1)
-    fn = run_warm_up_task if suite.kind == "warm_up" else run_evaluation_task
-    t0 = time.perf_counter()
-    rows = map_tasks(fn, tasks, workers)
+    return _Prepared(cfg, suite, ckpt, _tasks(suite, cfg, str(ckpt.path.resolve()), out_dir), out_dir)
+
+
+def run_task(task: EvalTask | WarmUpTask) -> dict:
+    """Run one worker task of any suite kind."""
+    return run_warm_up_task(task) if isinstance(task, WarmUpTask) else run_evaluation_task(task)
+
+
+def _finish(prep: _Prepared, rows: list[dict], workers: int, wall: float) -> dict:
+    cfg, suite, ckpt, out_dir = prep.cfg, prep.suite, prep.ckpt, prep.out_dir
+    train_cfg = ckpt.config
     result = {
         "suite": suite.name, "kind": suite.kind, "checkpoint": str(ckpt.path), "checkpoint_frames": ckpt.frames,
         "trained_env": train_cfg["env"]["name"], "algo": train_cfg["algo"]["name"], "seed": cfg["seed"],
-        "episodes": suite.episodes, "workers": workers, "envs_per_worker": tasks[0].envs_per_worker,
-        "wall_time_s": time.perf_counter() - t0,
-        "settings": suite.settings, "configurations": rows,
+        "episodes": suite.episodes, "workers": workers, "envs_per_worker": prep.tasks[0].envs_per_worker,
+        "wall_time_s": wall, "settings": suite.settings, "configurations": rows,
     }
     tmp = out_dir / "results.json.tmp"
     tmp.write_text(json.dumps(result, indent=1) + "\n")
@@ -99,6 +114,32 @@ def run_suite(cfg: Mapping, out_dir: Path) -> dict:
     if cfg.get("logger") and cfg["logger"].get("backend", "none") != "none":
         _log_metrics(cfg, out_dir, result)
     return result
+
+
+def run_suite(cfg: Mapping, out_dir: Path) -> dict:
+    """Evaluate every configuration of ``cfg["suite"]`` with the agent of ``cfg["checkpoint"]``."""
+    return run_suites([(cfg, out_dir)])[0]
+
+
+def run_suites(jobs: Sequence[tuple[Mapping, Path]]) -> list[dict]:
+    """Several suites through one worker pool (``workers`` of the first config), longest tasks first.
+
+    Why one pool: a warm-up configuration (10 000 gradient steps) takes several times an evaluation one, so
+    running suites one after another leaves a core idle at the end of each; here the warm-up tasks start first
+    and the short ones fill in around them. Each suite's ``wall_time_s`` is then the whole pool's.
+    """
+    preps = [_prepare(cfg, out) for cfg, out in jobs]
+    tasks = [(i, k, t) for i, p in enumerate(preps) for k, t in enumerate(p.tasks)]
+    tasks.sort(key=lambda item: not isinstance(item[2], WarmUpTask))  # stable: warm-up first, order kept
+    workers = resolve_workers(jobs[0][0].get("workers", "auto"), len(tasks))
+    set_threads(1)
+    t0 = time.perf_counter()
+    done = map_tasks(run_task, [t for _, _, t in tasks], workers)
+    wall = time.perf_counter() - t0
+    rows: list[list[dict | None]] = [[None] * len(p.tasks) for p in preps]
+    for (i, k, _), row in zip(tasks, done, strict=True):
+        rows[i][k] = row
+    return [_finish(p, r, workers, wall) for p, r in zip(preps, rows, strict=True)]
 
 
 def console_table(result: Mapping) -> str:
