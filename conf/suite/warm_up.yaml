@@ -23,6 +23,10 @@ utd_ratio: null
 frames_per_batch: 50
 # keep updating the observation statistics while fine-tuning (as training does)
 update_obs_norm: true
+# fine-tune with algo.fast_losses (the same losses and gradients, tested against torchrl's; the faster learner of
+# the README's Performance section);
+# null = as the checkpoint was trained
+fast_losses: true
 
 # Table 17
 thesis:

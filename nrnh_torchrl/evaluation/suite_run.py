@@ -29,7 +29,8 @@ from nrnh_torchrl.pipeline import hydra_run_dir
 from nrnh_torchrl.run_logger import make_logger
 
 log = logging.getLogger(__name__)
-WARM_UP_KEYS = ("gradient_steps", "replay_start", "fill_frames", "utd_ratio", "frames_per_batch", "update_obs_norm")
+WARM_UP_KEYS = ("gradient_steps", "replay_start", "fill_frames", "utd_ratio", "frames_per_batch", "update_obs_norm",
+                "fast_losses")
 
 
 def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path) -> list:
@@ -40,7 +41,7 @@ def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path) -> list:
     common = dict(checkpoint=checkpoint, episodes=suite.episodes, out_dir=str(out_dir), rules=rules,
                   save_trajectories=bool(cfg.get("trajectories", True)), envs_per_worker=batch)
     if suite.kind == "warm_up":
-        settings = {k: suite.settings[k] for k in WARM_UP_KEYS}
+        settings = {k: suite.settings.get(k) for k in WARM_UP_KEYS}
         return [WarmUpTask(entry=e, settings=settings, **common) for e in suite.entries]
     return [EvalTask(entry=e, **common) for e in suite.entries]
 
