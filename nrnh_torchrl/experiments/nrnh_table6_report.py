@@ -122,10 +122,13 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
     extra = [{"group": g, **_row(spec["method"], by_group[g][spec["method"]], job, paper.get(g))}
              for g, spec in (job["extra_envs"] or {}).items() if spec["method"] in by_group.get(g, {})]
     t4 = _table4(table.get("NRNH-AR", []))
+    loaded_runs = [r for methods in by_group.values() for results in methods.values() for r in results]
+    run_wall = sum(s["wall_time_s"] for s, _ in loaded_runs)
     lines = ["# NRNH-AR Table 6 (ours beside the paper's)", "",
              f"{len(job['seeds'])} seeds, {job['drl_episodes']} DRL episodes of at most 30 steps each; "
              f"CNN2 in the loop: {cnn2_dir if cnn2_dir else 'no (ground-truth collision case)'}; "
-             f"whole job {wall:.0f} s.", "",
+             f"this invocation {wall:.0f} s (runs with a summary.json from before are not re-run); the "
+             f"{len(loaded_runs)} runs' own wall times sum to {run_wall:.0f} s, {job['workers']} at a time.", "",
              "| method | paper accuracy | DRL episodes successful (paper's measure) | final eval success | "
              f"episodes to {int(100 * job['reach_level'])} % (per seed) | mean eval return | wall s / run |",
              "|---|---|---|---|---|---|---|"]
@@ -158,6 +161,7 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
                         r["train_success"], r["eval_k"], r["eval_n"], r["eval_success"],
                         " ".join(str(e) for e in r["episodes_to_reach"])])
     (out / "table6.json").write_text(json.dumps({"rows": rows, "extra": extra, "table4": t4, "wall_time_s": wall,
+                                                 "runs_wall_time_s": run_wall,
                                                  "commands": list(commands.values())}, indent=1))
     _curves(out / "fig11.png", "DRL episode reward: baselines vs NRNH-AR (Fig. 11)", FIG11, table)
     _curves(out / "fig12.png", "DRL episode reward: '-m' variants vs NRNH-AR (Fig. 12)", FIG12, table)
