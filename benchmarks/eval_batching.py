@@ -50,7 +50,7 @@ def steps_per_second(ckpt_path: str, config_id: str, episodes: int, k: int) -> t
     entry = suite.entries[0]
     agent = restore_agent(ckpt, entry.env, entry.seed)
     try:
-        with spare_envs(entry.env, ckpt.config.get("reward"), k - 1) as spares:
+        with spare_envs(entry.env, ckpt.config.get("reward"), k, episodes) as spares:
             t0 = time.perf_counter()
             stats, _ = evaluate_policy(agent.env, agent.policy, episodes, entry.seed, FailureRules(),
                                        agent.term_names, spares)

@@ -100,10 +100,6 @@ def phase_parts(name: str, spec: Mapping, nets: TwinNets, algo: Mapping, env: En
                               _optim_groups(loss, spec["lr"], spec["actor_every"]), loss)
     if loss_kind != "drl":
         raise ValueError(f"pipeline.{name}.loss={loss_kind!r} is invalid; allowed: {', '.join(PHASE_LOSSES)}")
-    return _drl_parts(nets, algo, env, pretrained, name)
-
-
-def _drl_parts(nets: TwinNets, algo: Mapping, env: EnvBase, pretrained: bool, name: str) -> AlgorithmParts:
     if algo["name"] == "nrnh":
         loss = NRNHDRLLoss(nets.actor, nets.critic, nets.real_actor, nets.real_critic, gamma=algo["gamma"],
                            tau=algo["tau"], critic_action=algo["critic_action"], mask_terminal=algo["mask_terminal"],

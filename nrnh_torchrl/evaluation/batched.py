@@ -30,9 +30,11 @@ def episode_seeds(seed: int, episodes: int) -> list[int]:
 
 
 @contextmanager
-def spare_envs(env_cfg: Mapping, reward_cfg: Mapping | None, count: int) -> Iterator[list[gym.Env]]:
-    """``count`` more bare simulators of ``env_cfg`` (the policy and its statistics come from the first env)."""
-    envs = [make_gym_env(env_cfg, reward_cfg) for _ in range(max(0, count))]
+def spare_envs(env_cfg: Mapping, reward_cfg: Mapping | None, envs_per_worker: int,
+               episodes: int) -> Iterator[list[gym.Env]]:
+    """The bare simulators of ``env_cfg`` stepped beside a worker's own env: ``envs_per_worker`` − 1, fewer when
+    there are fewer ``episodes`` (the policy and its statistics come from the first env)."""
+    envs = [make_gym_env(env_cfg, reward_cfg) for _ in range(max(0, min(envs_per_worker, episodes) - 1))]
     try:
         yield [e.unwrapped for e in envs]
     finally:

@@ -81,7 +81,7 @@ def run_evaluation_task(task: EvalTask) -> dict:
     ckpt = resolve_checkpoint(task.checkpoint)
     agent = restore_agent(ckpt, entry.env, entry.seed)
     try:
-        with spare_envs(entry.env, ckpt.config.get("reward"), min(task.envs_per_worker, task.episodes) - 1) as spares:
+        with spare_envs(entry.env, ckpt.config.get("reward"), task.envs_per_worker, task.episodes) as spares:
             stats, trajectories = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,
                                                   agent.term_names, spares)
     finally:

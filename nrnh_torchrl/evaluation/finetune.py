@@ -116,9 +116,8 @@ def run_warm_up_task(task: WarmUpTask) -> dict:
     entry, out = task.entry, Path(task.out_dir)
     ckpt = resolve_checkpoint(task.checkpoint)
     agent = restore_agent(ckpt, entry.env, entry.seed)
-    n_spares = min(task.envs_per_worker, task.episodes) - 1
     try:
-        with spare_envs(entry.env, ckpt.config.get("reward"), n_spares) as spares:
+        with spare_envs(entry.env, ckpt.config.get("reward"), task.envs_per_worker, task.episodes) as spares:
             before, before_traj = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,
                                                   agent.term_names, spares)
     finally:
@@ -130,7 +129,7 @@ def run_warm_up_task(task: WarmUpTask) -> dict:
         if src is not None and dst is not None:
             dst.load_state_dict(src.state_dict())
             dst.freeze()
-        with spare_envs(entry.env, ckpt.config.get("reward"), n_spares) as spares:
+        with spare_envs(entry.env, ckpt.config.get("reward"), task.envs_per_worker, task.episodes) as spares:
             after, after_traj = evaluate_policy(env, phase.parts.eval_policy, task.episodes, int(entry.after_seed),
                                                 task.rules, phase.term_names, spares)
     finally:
