@@ -44,6 +44,10 @@ train:
 obs_norm:
   enabled: true
   decay: 0.9999
+  # raw: off-policy replay keeps raw observations and normalises each sampled batch with the current
+  # statistics; normalized: it keeps them as normalised when collected (the behaviour before session 4, whose
+  # batches mix statistics of different ages)
+  replay: raw
 
 eval:
   episodes: 50

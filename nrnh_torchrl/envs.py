@@ -19,6 +19,7 @@ from torchrl.envs import (
     GymWrapper,
     InitTracker,
     ObservationNorm,
+    RenameTransform,
     RewardSum,
     StepCounter,
     TransformedEnv,
@@ -30,6 +31,26 @@ from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.info_reader import NumpyInfoReader, info_spec_from_sample
 
 OBS_KEY = "observation"
+# the un-normalised observation a training env also returns when ``obs_norm.replay: raw`` (see
+# :func:`raw_replay`): off-policy replay stores it and normalises sampled batches with the current statistics
+RAW_OBS_KEY = "raw_observation"
+REPLAY_MODES = ("raw", "normalized")
+
+
+def raw_replay(obs_norm: Mapping | None) -> bool:
+    """Whether replay should hold raw observations, normalised when sampled (``obs_norm.replay: raw``).
+
+    Running statistics drift while an agent learns (on SphereNav stage 1 the goal-distance mean moved from 3.0
+    to 3.8 between 100k and 150k frames). Observations normalised at collection time and kept in a replay
+    buffer then mean different things in one batch; storing raw ones and normalising at sample time with the
+    current statistics keeps every batch consistent with what the policy now sees.
+    """
+    if obs_norm is None or not obs_norm.get("enabled", True):
+        return False
+    mode = obs_norm.get("replay", "normalized")
+    if mode not in REPLAY_MODES:
+        raise ConfigError(f"obs_norm.replay={mode!r} is invalid; allowed: {', '.join(REPLAY_MODES)}")
+    return mode == "raw"
 
 
 def _plain(cfg: Any) -> Any:
@@ -83,6 +104,8 @@ def make_env(
             transforms.append(ObservationNorm(loc=torch.zeros(dim), scale=torch.ones(dim), in_keys=[OBS_KEY],
                                               standard_normal=True))
         else:
+            if raw_replay(obs_norm):
+                transforms.append(RenameTransform([OBS_KEY], [RAW_OBS_KEY], create_copy=True))
             transforms.append(VecNormV2(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
     env = TransformedEnv(base, Compose(*transforms))
     env.set_seed(seed)

@@ -32,7 +32,7 @@ from tqdm import tqdm
 from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.async_collection import async_batches
 from nrnh_torchrl.checkpoint import CheckpointManager, compact_replay_state, expand_replay_state
-from nrnh_torchrl.envs import copy_obs_stats, gym_unwrapped, obs_normalizer
+from nrnh_torchrl.envs import OBS_KEY, RAW_OBS_KEY, copy_obs_stats, gym_unwrapped, obs_normalizer, raw_replay
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
@@ -131,6 +131,20 @@ def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBa
     return sample
 
 
+def normalizing_sampler(sample: Callable[[], TensorDictBase], env: EnvBase) -> Callable[[], TensorDictBase]:
+    """``sample`` with both observations of each batch normalised by ``env``'s current running statistics."""
+    norm = obs_normalizer(env)
+
+    def normalized() -> TensorDictBase:
+        batch = sample()
+        loc, scale = norm.loc[OBS_KEY], norm.scale[OBS_KEY]
+        batch[OBS_KEY] = (batch[OBS_KEY] - loc) / scale
+        batch["next", OBS_KEY] = (batch["next", OBS_KEY] - loc) / scale
+        return batch
+
+    return normalized
+
+
 class OffPolicyPhase:
     """Trains one algorithm on one env to ``train.total_frames`` frames, resumable from a checkpoint."""
 
@@ -166,6 +180,8 @@ class OffPolicyPhase:
         # collection process (nrnh_torchrl/async_collection.py)
         self.env_factory = env_factory
         self.progress = Progress()
+        # obs_norm.replay=raw: the replay holds raw observations (see nrnh_torchrl.envs.raw_replay)
+        self.raw_replay = raw_replay(cfg.get("obs_norm")) and RAW_OBS_KEY in train_env.observation_spec.keys()
         self._update_credit = 0.0
         self.checkpoints_written: list[str] = []
 
@@ -265,8 +281,11 @@ class OffPolicyPhase:
         flat = batch.reshape(-1)
         if self.parts.batch_postproc is not None:
             flat = self.parts.batch_postproc(flat)
-        if flat.numel():
-            self.replay.extend(flat.select(*REPLAY_KEYS, *self.parts.extra_replay_keys))
+        if not flat.numel():
+            return
+        if self.raw_replay:  # store the raw observations under the usual keys
+            flat = flat.set(OBS_KEY, flat[RAW_OBS_KEY]).set(("next", OBS_KEY), flat["next", RAW_OBS_KEY])
+        self.replay.extend(flat.select(*REPLAY_KEYS, *self.parts.extra_replay_keys))
 
     def run(self, final_eval: bool = True) -> dict:
         """Train to ``train.total_frames`` (or until ``stop_fn``), then evaluate on ``eval.final_episodes``."""
@@ -323,6 +342,8 @@ class OffPolicyPhase:
         restart = False
         last_losses: dict[str, float] = {}
         sample = uniform_sampler(self.replay)
+        if self.raw_replay:
+            sample = normalizing_sampler(sample, self.train_env)
         try:
             for batch in batches:
                 n = batch.numel()

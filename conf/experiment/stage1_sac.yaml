@@ -5,6 +5,10 @@ defaults:
   - override /reward: spherenav_curriculum
   - override /algo: sac
 
+algo:
+  # the same SAC maths on plain tensors, about 1.5x the updates/s of torchrl's SACLoss (issue 7)
+  fast_losses: true
+
 train:
   total_frames: 150000
   init_random_frames: 5000
