@@ -7,6 +7,7 @@ modules, sum rewards, and normalise observations with running statistics saved i
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Mapping
 from typing import Any
 
@@ -59,11 +60,27 @@ def _plain(cfg: Any) -> Any:
     return cfg
 
 
+def reward_terms(reward_cfg: Mapping) -> dict[str, Any]:
+    """The reward's terms with those named by ``reward.ablate`` (a name or a list) at weight 0.
+
+    One sweep can then remove each term in turn: ``-m reward.ablate=null,progress,safety seed=1,2,3``.
+    """
+    terms = copy.deepcopy(_plain(reward_cfg["terms"]))
+    ablate = _plain(reward_cfg.get("ablate"))
+    names = [] if ablate is None else [ablate] if isinstance(ablate, str) else list(ablate)
+    for name in names:
+        if name not in terms:
+            raise ConfigError(f"reward.ablate names {name!r}, which reward {reward_cfg.get('name')!r} does not have; "
+                              f"its terms: {', '.join(terms)}")
+        terms[name] = {**terms[name], "weight": 0.0}
+    return terms
+
+
 def gym_kwargs(env_cfg: Mapping, reward_cfg: Mapping | None) -> dict[str, Any]:
     """Keyword arguments for ``gymnasium.make``: the env params, plus ``reward`` terms for our envs."""
     kwargs = dict(_plain(env_cfg.get("params")) or {})
     if env_cfg.get("accepts_reward", True) and reward_cfg is not None and reward_cfg.get("terms") is not None:
-        kwargs["reward"] = _plain(reward_cfg["terms"])
+        kwargs["reward"] = reward_terms(reward_cfg)
     return kwargs
 
 

@@ -1,6 +1,8 @@
 # Thesis §3.4.3 curriculum reward (stages 1-6).
 # Passed to the env as reward=; set a weight to 0 or delete a term to ablate it.
 name: spherenav_curriculum
+# terms whose weight is set to 0: a name or a list, e.g. `-m reward.ablate=null,safety,progress`
+ablate: null
 terms:
   progress: {weight: 12.0}
   time: {weight: 0.015}

@@ -1,6 +1,8 @@
 # Thesis §3.2.3 final reward for TD3 / SAC.
 # Passed to the env as reward=; set a weight to 0 or delete a term to ablate it.
 name: spherenav_final
+# terms whose weight is set to 0: a name or a list, e.g. `-m reward.ablate=null,safety,progress`
+ablate: null
 terms:
   progress: {weight: 8.0}
   time: {weight: 0.02}
