@@ -93,6 +93,9 @@ def stage_config(plain: Mapping, stage: str) -> dict:
     cur = plain["curriculum"]
     _, hi, every = scaled_budget(cur, stage)
     cfg = copy.deepcopy(dict(plain))
+    if stage != cur["order"][0]:
+        # the weights carry over: later stages explore with the policy instead of random actions
+        cfg["train"]["init_random_frames"] = int(cur.get("later_init_random_frames", 0))
     cfg["env"] = cur["stages"][stage]
     cfg["train"]["total_frames"] = hi
     cfg["eval"]["every_frames"] = every

@@ -74,6 +74,7 @@ def stage_probe(monkeypatch):
             "actor": [p.detach().clone() for p in self.parts.loss.actor_network_params.values(True, True)],
             "log_alpha": float(self.parts.loss.log_alpha.detach()),
             "replay": len(self.replay),
+            "updates": self.learner.updates,
         }
         start = snap()
         out = original(self, *args, **kwargs)
@@ -103,6 +104,20 @@ def test_weights_and_carry_hand_over(tmp_path, monkeypatch, stage_probe):
     rows = json.loads((tmp_path / "gate_log.json").read_text())
     assert [r["stage"] for r in rows] == ["stage1", "stage2"] and rows[-1]["decision"] == "budget"
     assert (tmp_path / "gate_log.csv").read_text().count("\n") == 3
+
+
+def test_later_stages_skip_random_frames_by_default(tmp_path, monkeypatch, stage_probe):
+    run_curriculum(tmp_path, [], monkeypatch)
+    s1, s2 = stage_probe
+    # stage 1: random actions (and no updates) before 100 frames; stage 2: an update per frame from the start
+    assert s1["end"]["updates"] - s1["start"]["updates"] < 500
+    assert s2["end"]["updates"] - s2["start"]["updates"] == 800
+
+
+def test_later_stage_random_frames_are_configurable(tmp_path, monkeypatch, stage_probe):
+    run_curriculum(tmp_path, ["curriculum.later_init_random_frames=200"], monkeypatch)
+    _, s2 = stage_probe
+    assert s2["end"]["updates"] - s2["start"]["updates"] == 800 - 150
 
 
 def test_reset_switches(tmp_path, monkeypatch, stage_probe):

@@ -36,6 +36,9 @@ curriculum:
     window: 3
     max_success_std: 0.05
     max_return_cv: 0.25
+  # random-action frames at the start of every stage after the first (the first uses train.init_random_frames);
+  # the weights carry over, so by default later stages explore with the policy from their first step
+  later_init_random_frames: 0
   # what happens when a stage uses its maximum budget without passing the gate: advance | stop
   on_budget: advance
   # carried from stage to stage (true) or reset (false); the weights always carry.
