@@ -23,14 +23,14 @@ from omegaconf import DictConfig, OmegaConf
 
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.checkpoint import CheckpointManager
+from nrnh_torchrl.checkpoint import CheckpointManager, expand_replay_state
 from nrnh_torchrl.config_check import check_config
 from nrnh_torchrl.curriculum_gate import Gate, GateDecision
 from nrnh_torchrl.envs import make_env, obs_normalizer, reward_term_names
 from nrnh_torchrl.errors import CheckpointError, ConfigError
 from nrnh_torchrl.jobs import JOBS
 from nrnh_torchrl.learner import set_threads
-from nrnh_torchrl.offpolicy import OffPolicyPhase
+from nrnh_torchrl.offpolicy import OffPolicyPhase, make_replay
 from nrnh_torchrl.pipeline import hydra_run_dir
 from nrnh_torchrl.rng import seed_everything
 from nrnh_torchrl.run_logger import make_logger
@@ -151,10 +151,9 @@ class Curriculum:
             for k, stage in enumerate(order):
                 done = self.state["stages"].get(stage)
                 if done is not None and done.get("finished"):
-                    norm_state = None  # statistics of finished stages live in their checkpoints
-                    path = Path(done["checkpoint"])
-                    if self.cur["carry"]["obs_norm"] and path.is_file():
-                        norm_state = torch.load(path, map_location="cpu", weights_only=False)["obs_norm"]
+                    # statistics (and, with train.save_replay_buffer, the replay) of finished stages live in
+                    # their checkpoints: a resumed run carries them into the next stage like an unbroken one
+                    norm_state, replay = self._carried_from(Path(done["checkpoint"]))
                     continue
                 phase = self._stage_phase(k, stage, parts, logger, replay, norm_state)
                 result = phase.run(final_eval=False)
@@ -179,6 +178,18 @@ class Curriculum:
         finally:
             logger.close()
         return self._summary()
+
+    def _carried_from(self, path: Path) -> tuple[dict | None, object]:
+        """Observation statistics and replay buffer a finished stage's checkpoint hands to the next stage."""
+        if not path.is_file() or not (self.cur["carry"]["obs_norm"] or self.cur["carry"]["replay"]):
+            return None, None
+        state = torch.load(path, map_location="cpu", weights_only=False)
+        norm_state = state.get("obs_norm") if self.cur["carry"]["obs_norm"] else None
+        replay = None
+        if self.cur["carry"]["replay"] and state.get("replay") is not None:
+            replay = make_replay(self.plain["algo"])
+            replay.load_state_dict(expand_replay_state(state["replay"], replay.storage.max_size))
+        return norm_state, replay
 
     def _stage_phase(self, k: int, stage: str, parts: AlgorithmParts, logger: object, replay: object,
                      norm_state: dict | None) -> OffPolicyPhase:

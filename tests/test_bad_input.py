@@ -43,7 +43,7 @@ CONFIG_CASES = [
     # env parameters reach the simulator's own validation and come back naming the env
     ("unknown_env_param", QUIET + ["+env.params.n_rays=0"],
      "env='spherenav_final' (env.params / reward.terms): unknown SphereNav argument(s) ['n_rays']; allowed: preset"),
-    ("zero_rays", QUIET + ["+env.params.lidar_rays=0"], "lidar_rays=0 is invalid; allowed: an integer >= 1"),
+    ("zero_rays", QUIET + ["env.params.lidar_rays=0"], "lidar_rays=0 is invalid; allowed: an integer >= 1"),
     ("negative_obstacles", QUIET + ["env.params.n_static=-1"], "n_static=-1 is invalid; allowed: an integer >= 0"),
     ("string_obstacles", QUIET + ["env.params.n_dynamic=many"], "n_dynamic='many' is invalid"),
     ("zero_arena", QUIET + ["env.params.arena_size=0"], "arena_size=0 is invalid; allowed: a number > 0.0"),
@@ -157,7 +157,7 @@ CLI_CASES = [
     # Hydra's own errors: status 1, its message names the key / lists the options (last line is its hint)
     ("unknown_group_value", ["algo=nope"], 1, "Could not find 'algo/nope'"),
     ("unknown_key", ["train.total_framez=10"], 1, "Key 'total_framez' is not in struct"),
-    ("param_not_in_env_config", ["env.params.lidar_rays=0"], 1, "Key 'lidar_rays' is not in struct"),
+    ("param_not_in_env_config", ["env.params.n_rays=0"], 1, "Key 'n_rays' is not in struct"),
 ]
 
 

@@ -141,3 +141,19 @@ def test_resume_mid_stage(tmp_path, monkeypatch):
     resumed = curriculum_job(compose_cfg([f"resume={tmp_path}"]))
     assert resumed["frames"] == full["frames"]
     assert resumed["stages"]["stage2"]["frames"] == 800
+
+
+def test_resume_between_stages_carries_the_saved_replay(tmp_path, monkeypatch, stage_probe):
+    run_curriculum(tmp_path, ["train.save_replay_buffer=true"], monkeypatch)
+    state = json.loads((tmp_path / STATE_FILE).read_text())
+    # pretend the run was killed after stage 1 finished, before stage 2 wrote any checkpoint
+    del state["stages"]["stage2"]
+    state["total_frames"] = 500
+    (tmp_path / STATE_FILE).write_text(json.dumps(state))
+    for path in (tmp_path / "stage2" / "checkpoints").glob("ckpt_*.pt"):
+        path.unlink()
+    stage_probe.clear()
+    resumed = curriculum_job(compose_cfg([f"resume={tmp_path}"]))
+    (s2,) = stage_probe
+    assert s2["start"]["replay"] == 500  # stage 1's transitions, read back from its last checkpoint
+    assert resumed["stages"]["stage2"]["frames"] == 800

@@ -17,6 +17,9 @@ params:
   observation: [lidar, position, velocity]
   substeps: 1
   spawn_height: 0.4625
+  # lidar: number of rays (the observation grows with it) and range in metres (null: max(10, 0.35 * arena))
+  lidar_rays: 24
+  lidar_range: null
   legacy_ground_contact_collision: false
   legacy_lidar_fraction: false
   force_shield: false

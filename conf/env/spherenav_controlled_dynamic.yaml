@@ -18,6 +18,9 @@ params:
   dynamic_speed_scale: 1.0
   orbital_fraction: 0.0
   observation: [lidar, goal_rel, velocity, goal_dir, goal_dist]
+  # lidar: number of rays (the observation grows with it) and range in metres (null: max(10, 0.35 * arena))
+  lidar_rays: 24
+  lidar_range: null
   legacy_ground_contact_collision: false
   legacy_lidar_fraction: false
   force_shield: false

@@ -15,6 +15,9 @@ params:
   success_radius: 0.55
   max_steps: 1800
   observation: [lidar, goal_rel, velocity, goal_dir, goal_dist]
+  # lidar: number of rays (the observation grows with it) and range in metres (null: max(10, 0.35 * arena))
+  lidar_rays: 24
+  lidar_range: null
   legacy_ground_contact_collision: false
   legacy_lidar_fraction: false
   force_shield: false

@@ -16,6 +16,9 @@ params:
   success_radius: 0.45
   max_steps: 1000
   observation: [lidar, goal_rel, position, velocity, goal_dist]
+  # lidar: number of rays (the observation grows with it) and range in metres (null: max(10, 0.35 * arena))
+  lidar_rays: 24
+  lidar_range: null
   legacy_ground_contact_collision: false
   legacy_lidar_fraction: false
   force_shield: false

@@ -16,6 +16,9 @@ params:
   max_steps: 1800
   success_radius: 0.55
   observation: [lidar, goal_rel, velocity, goal_dir, goal_dist]
+  # lidar: number of rays (the observation grows with it) and range in metres (null: max(10, 0.35 * arena))
+  lidar_rays: 24
+  lidar_range: null
   legacy_ground_contact_collision: false
   legacy_lidar_fraction: false
   force_shield: false
