@@ -28,6 +28,7 @@ from nrnh_torchrl.config_check import check_config
 from nrnh_torchrl.curriculum_gate import Gate, GateDecision
 from nrnh_torchrl.envs import make_env, obs_normalizer, reward_term_names
 from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
 from nrnh_torchrl.jobs import JOBS
 from nrnh_torchrl.learner import set_threads
 from nrnh_torchrl.offpolicy import OffPolicyPhase, make_replay
@@ -41,10 +42,14 @@ STATE_FILE = "curriculum_state.json"
 STAGE_SEED_STRIDE = 7919
 
 
-def _write_json(path: Path, obj: object) -> None:
+def _write_text(path: Path, text: str) -> None:
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(obj, indent=2) + "\n")
+    tmp.write_text(text)
     os.replace(tmp, path)
+
+
+def _write_json(path: Path, obj: object) -> None:
+    _write_text(path, json.dumps(obj, indent=2) + "\n")
 
 
 class GateLog:
@@ -278,8 +283,28 @@ def curriculum_job(cfg: DictConfig) -> dict:
     seed_everything(int(plain["seed"]))
     summary = Curriculum(plain, run_dir, state).run()
     write_summary(run_dir, summary)
+    _write_text(run_dir / "curriculum.md", curriculum_markdown(summary, plain["curriculum"].get("thesis")))
     print(curriculum_table(summary), flush=True)
     return summary
+
+
+def curriculum_markdown(summary: Mapping, thesis: Mapping | None) -> str:
+    """Per-stage frames, gate decision and final gate evaluation, with the thesis's Table 14 row beside each."""
+    results = (thesis or {}).get("results", {})
+    header = ["stage", "frames", "decision", "SR [95% CI]", "CR", "mean length", "return (mean ± std)",
+              f"thesis SR / CR / length / return ({(thesis or {}).get('source', '–')})"]
+    rows = []
+    for stage, row in summary["stages"].items():
+        ev, ref = row["eval"], results.get(stage)
+        ref_text = "–" if not ref else (f"{fmt(ref['success_rate'], 2)} / {fmt(ref['collision_rate'], 2)} / "
+                                       f"{fmt(ref['mean_length'], 1)} / {fmt(ref['mean_return'], 1)} ± "
+                                       f"{fmt(ref['std_return'], 1)}")
+        rows.append([stage, row["frames"], row["decision"], f"{fmt(ev['success_rate'], 2)} {ci_text(ev['success_ci'])}",
+                     fmt(ev["collision_rate"], 2), fmt(ev["mean_length"], 1),
+                     f"{fmt(ev['mean_return'], 1)} ± {fmt(ev.get('std_return'), 1)}", ref_text])
+    intro = (f"Curriculum, {summary['algo']}, seed {summary['seed']}, {summary['frames']} frames in all; each stage's "
+             f"last gate evaluation (n = {next(iter(summary['stages'].values()))['eval']['n']}).")
+    return "\n".join([intro, "", *md_table(header, rows)]) + "\n"
 
 
 def curriculum_table(summary: Mapping) -> str:

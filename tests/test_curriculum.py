@@ -104,6 +104,10 @@ def test_weights_and_carry_hand_over(tmp_path, monkeypatch, stage_probe):
     rows = json.loads((tmp_path / "gate_log.json").read_text())
     assert [r["stage"] for r in rows] == ["stage1", "stage2"] and rows[-1]["decision"] == "budget"
     assert (tmp_path / "gate_log.csv").read_text().count("\n") == 3
+    report = (tmp_path / "curriculum.md").read_text().splitlines()
+    stage1 = next(line for line in report if line.startswith("| stage1 |"))
+    assert "| 500 | budget |" in stage1 and stage1.endswith("| 0.81 / 0.09 / 420.8 / 234.2 ± 416.5 |")
+    assert "Table 14" in report[2]
 
 
 def test_later_stages_skip_random_frames_by_default(tmp_path, monkeypatch, stage_probe):

@@ -47,3 +47,14 @@ curriculum:
     replay: true
     obs_norm: true
     entropy: true
+
+  # Thesis Table 14 (100 evaluation episodes per stage), beside ours in <run dir>/curriculum.md
+  thesis:
+    source: Table 14
+    results:
+      stage1: {success_rate: 0.81, collision_rate: 0.09, mean_length: 420.8, mean_return: 234.25, std_return: 416.54}
+      stage2: {success_rate: 0.98, collision_rate: 0.02, mean_length: 205.4, mean_return: 475.19, std_return: 66.25}
+      stage3: {success_rate: 0.97, collision_rate: 0.03, mean_length: 271.1, mean_return: 606.86, std_return: 95.21}
+      stage4: {success_rate: 0.99, collision_rate: 0.01, mean_length: 335.0, mean_return: 752.34, std_return: 74.76}
+      stage5: {success_rate: 0.96, collision_rate: 0.04, mean_length: 416.8, mean_return: 875.30, std_return: 174.87}
+      stage6: {success_rate: 0.97, collision_rate: 0.03, mean_length: 409.8, mean_return: 879.08, std_return: 137.62}
