@@ -66,8 +66,12 @@ def test_tables_have_mean_iqm_bootstrap_and_wilson(tmp_path):
     assert len(seeds) == 7
     s = next(r for r in seeds if r["setting"].startswith("reward.terms.safety.weight=0") and r["seed"] == "2")
     assert (float(s["success_lo"]), float(s["success_hi"])) == pytest.approx(wilson_interval(30, 50))
+    # the markdown names each setting by what varies and lists the sweep's shared overrides once
+    assert rows["reward.terms.safety.weight=0, logger=none"]["varied"] == "reward.terms.safety.weight=0"
     md = paths["markdown"].read_text()
-    assert "## reward.terms.safety.weight=0, logger=none" in md and "95% Wilson" in md and "9_crashed" in md
+    assert "Common to every run: `logger=none`" in md
+    assert "## reward.terms.safety.weight=0\n" in md and "95% Wilson" in md and "9_crashed" in md
+    assert float(w1["return_mean"]) == pytest.approx(10.0 * (45 + 48 + 10 + 47) / 4)
     assert md.count("| **mean** |") == 2
 
 

@@ -13,7 +13,7 @@ import argparse
 import csv
 import json
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -36,12 +36,32 @@ class RunRecord:
     seed: int
     eval: dict
     frames: int
+    # the setting's overrides one by one (seed removed), for telling what varies across the sweep
+    overrides: tuple[str, ...] = ()
+
+
+def _without_seed(overrides: Sequence[str]) -> list[str]:
+    return [o for o in overrides if o.split("=", 1)[0].lstrip("+~") not in SEED_KEYS]
 
 
 def setting_of(overrides: Sequence[str]) -> str:
     """The overrides that define a setting: all but ``seed=`` (also ``+seed=`` / ``++seed=``), in given order."""
-    kept = [o for o in overrides if o.split("=", 1)[0].lstrip("+~") not in SEED_KEYS]
+    kept = _without_seed(overrides)
     return ", ".join(kept) if kept else "(no overrides)"
+
+
+def common_overrides(runs: Sequence[RunRecord]) -> list[str]:
+    """Overrides every run of the sweep shares (in the first run's order): the sweep's fixed part."""
+    if not runs:
+        return []
+    shared = set(runs[0].overrides).intersection(*(set(r.overrides) for r in runs[1:]))
+    return [o for o in runs[0].overrides if o in shared]
+
+
+def varied_label(run: RunRecord, common: Sequence[str]) -> str:
+    """What sets this run's setting apart from the others of the sweep (its overrides less the common ones)."""
+    kept = [o for o in run.overrides if o not in common]
+    return ", ".join(kept) if kept else "(common overrides only)"
 
 
 def find_runs(root: Path) -> tuple[list[RunRecord], list[Path]]:
@@ -59,7 +79,7 @@ def find_runs(root: Path) -> tuple[list[RunRecord], list[Path]]:
             continue
         overrides = yaml.safe_load(ov.read_text()) or []
         runs.append(RunRecord(run_dir, setting_of(overrides), int(summary["seed"]), summary["eval"],
-                              int(summary.get("frames", 0))))
+                              int(summary.get("frames", 0)), tuple(_without_seed(overrides))))
     return runs, incomplete
 
 
@@ -80,16 +100,25 @@ def seed_row(run: RunRecord) -> dict:
             "mean_return": ev.get("mean_return"), "frames": run.frames, "run_dir": str(run.path)}
 
 
-def setting_row(setting: str, runs: Sequence[RunRecord], resamples: int = 10_000) -> dict:
+def setting_row(setting: str, runs: Sequence[RunRecord], resamples: int = 10_000,
+                common: Sequence[str] = ()) -> dict:
     """Mean and IQM of success over the setting's seeds with bootstrap 95 % intervals."""
     sr = [r.eval["success_rate"] for r in runs]
     cr = [r.eval.get("collision_rate") for r in runs]
     mean_lo, mean_hi = bootstrap_ci(sr, resamples=resamples)
     iqm_lo, iqm_hi = bootstrap_ci(sr, statistic=iqm, resamples=resamples)
-    return {"setting": setting, "seeds": len(runs), "episodes_per_seed": ",".join(str(r.eval["n"]) for r in runs),
+    return {"setting": setting, "varied": varied_label(runs[0], common), "seeds": len(runs),
+            "episodes_per_seed": ",".join(str(r.eval["n"]) for r in runs),
             "success_mean": sum(sr) / len(sr), "success_mean_lo": mean_lo, "success_mean_hi": mean_hi,
             "success_iqm": iqm(sr), "success_iqm_lo": iqm_lo, "success_iqm_hi": iqm_hi,
-            "collision_mean": sum(cr) / len(cr) if None not in cr else None}
+            "collision_mean": sum(cr) / len(cr) if None not in cr else None,
+            "return_mean": _mean_of(r.eval.get("mean_return") for r in runs),
+            "length_mean": _mean_of(r.eval.get("mean_length") for r in runs)}
+
+
+def _mean_of(values: Iterable[float | None]) -> float | None:
+    vals = list(values)
+    return None if not vals or None in vals else sum(vals) / len(vals)
 
 
 def _write_csv(path: Path, rows: Sequence[Mapping]) -> None:
@@ -99,14 +128,19 @@ def _write_csv(path: Path, rows: Sequence[Mapping]) -> None:
         writer.writerows(rows)
 
 
-def markdown(root: Path, settings: Sequence[Mapping], seeds: Sequence[Mapping], incomplete: Sequence[Path]) -> str:
+def markdown(root: Path, settings: Sequence[Mapping], seeds: Sequence[Mapping], incomplete: Sequence[Path],
+             common: Sequence[str] = ()) -> str:
     lines = [f"# Aggregate of `{root}`", "",
              "Mean and IQM of the final success rate over seeds, with percentile-bootstrap 95 % intervals over "
              "seeds; per seed, the success rate with its 95 % Wilson interval over that run's episodes.", ""]
+    if common and len(settings) > 1:
+        lines += ["Common to every run: " + ", ".join(f"`{o}`" for o in common), ""]
+    label = (lambda s: s["varied"]) if len(settings) > 1 else (lambda s: s["setting"])
     lines += md_table(
-        ["Setting", "Seeds", "SR mean", "95% bootstrap", "SR IQM", "95% bootstrap", "CR mean"],
-        [[s["setting"], s["seeds"], fmt(s["success_mean"]), ci_text((s["success_mean_lo"], s["success_mean_hi"])),
-          fmt(s["success_iqm"]), ci_text((s["success_iqm_lo"], s["success_iqm_hi"])), fmt(s["collision_mean"])]
+        ["Setting", "Seeds", "SR mean", "95% bootstrap", "SR IQM", "95% bootstrap", "CR mean", "return", "length"],
+        [[label(s), s["seeds"], fmt(s["success_mean"]), ci_text((s["success_mean_lo"], s["success_mean_hi"])),
+          fmt(s["success_iqm"]), ci_text((s["success_iqm_lo"], s["success_iqm_hi"])), fmt(s["collision_mean"]),
+          fmt(s["return_mean"], 1), fmt(s["length_mean"], 1)]
          for s in settings])
     for s in settings:
         rows = [[r["seed"], r["n"], fmt(r["success_rate"]), ci_text((r["success_lo"], r["success_hi"])),
@@ -114,7 +148,7 @@ def markdown(root: Path, settings: Sequence[Mapping], seeds: Sequence[Mapping], 
                 for r in seeds if r["setting"] == s["setting"]]
         rows.append(["**mean**", "", f"**{fmt(s['success_mean'])}**",
                      "bootstrap " + ci_text((s["success_mean_lo"], s["success_mean_hi"])), "", "", ""])
-        lines += ["", f"## {s['setting']}", "",
+        lines += ["", f"## {label(s)}", "",
                   *md_table(["Seed", "n", "SR", "95% Wilson", "CR", "Mean return", "Frames"], rows)]
     if incomplete:
         lines += ["", "Runs without a final summary (left out): " + ", ".join(f"`{p}`" for p in incomplete)]
@@ -131,12 +165,13 @@ def aggregate(root: Path, out_dir: Path | None = None, resamples: int = 10_000) 
         raise ConfigError(f"no finished runs below {root}; expected <run>/summary.json beside "
                           "<run>/.hydra/overrides.yaml")
     groups = group_runs(runs)
-    settings = [setting_row(k, v, resamples) for k, v in groups.items()]
+    common = common_overrides(runs)
+    settings = [setting_row(k, v, resamples, common) for k, v in groups.items()]
     seeds = [seed_row(r) for v in groups.values() for r in v]
     out = Path(out_dir) if out_dir is not None else root
     out.mkdir(parents=True, exist_ok=True)
     paths = {"markdown": out / "aggregate.md", "csv": out / "aggregate.csv", "seeds_csv": out / "aggregate_seeds.csv"}
-    paths["markdown"].write_text(markdown(root, settings, seeds, incomplete))
+    paths["markdown"].write_text(markdown(root, settings, seeds, incomplete, common))
     _write_csv(paths["csv"], settings)
     _write_csv(paths["seeds_csv"], seeds)
     return paths
