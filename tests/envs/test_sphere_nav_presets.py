@@ -1,5 +1,6 @@
 """The YAML env presets agree with the Python ones, and every preset builds the scene it describes."""
 
+from dataclasses import fields
 from pathlib import Path
 
 import numpy as np
@@ -9,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from envs import SphereNavEnv
-from envs.sphere_nav_presets import INTENDED_REWARD, PRESETS, STAGES, resolve_config
+from envs.sphere_nav_presets import INTENDED_REWARD, PRESETS, STAGES, SphereNavConfig, resolve_config
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 
@@ -31,7 +32,12 @@ def test_yaml_matches_python(name):
     assert cfg["intended_reward"] == f"spherenav_{INTENDED_REWARD[name]}"
     params = dict(cfg["params"])
     assert params.pop("preset") == name
-    assert params == {k: as_yaml(v) for k, v in PRESETS[name].items()}
+    # the YAML lists every preset value, plus a few SphereNavConfig defaults a user is likely to override
+    defaults = {f.name: f.default for f in fields(SphereNavConfig)}
+    listed_defaults = {k: v for k, v in params.items() if k not in PRESETS[name]}
+    assert set(listed_defaults) <= {"lidar_rays", "lidar_range"}
+    assert listed_defaults == {k: as_yaml(defaults[k]) for k in listed_defaults}
+    assert {k: v for k, v in params.items() if k in PRESETS[name]} == {k: as_yaml(v) for k, v in PRESETS[name].items()}
     # Built from the YAML params (lists, as OmegaConf hands them over) == built from the preset name.
     assert resolve_config(name, None, params) == resolve_config(name)
 
