@@ -19,33 +19,22 @@ import time
 from pathlib import Path
 
 import torch
-from hydra import compose, initialize_config_dir
-from omegaconf import OmegaConf
 
 from nrnh_torchrl.evaluation.batched import spare_envs
+from nrnh_torchrl.evaluation.compose import evaluate_config
 from nrnh_torchrl.evaluation.config_eval import evaluate_policy
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint, restore_agent
 from nrnh_torchrl.evaluation.suite_run import run_suites
 from nrnh_torchrl.evaluation.suites import expand_suite
 
-ROOT = Path(__file__).resolve().parents[1]
 STUDY = ("zero_shot", "warm_up", "stress_sweep")
-
-
-def composed(suite: str, overrides: list[str]) -> dict:
-    """evaluate.py's config for ``suite`` with ``overrides``, as Hydra composes it."""
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base=None):
-        cfg = compose(config_name="evaluate", overrides=[f"suite={suite}", *overrides])
-    plain = OmegaConf.to_container(cfg, resolve=False)
-    plain.pop("hydra", None)
-    return plain
 
 
 def steps_per_second(ckpt_path: str, config_id: str, episodes: int, k: int) -> tuple[float, float]:
     """(env steps/s, success rate) of ``episodes`` episodes of one zero-shot configuration with ``k`` envs."""
     ckpt = resolve_checkpoint(ckpt_path)
-    suite = expand_suite(composed("zero_shot", [])["suite"], 99, episodes, [config_id], None,
+    suite = expand_suite(evaluate_config("zero_shot", [])["suite"], 99, episodes, [config_id], None,
                          checkpoint_env=ckpt.config["env"])
     entry = suite.entries[0]
     agent = restore_agent(ckpt, entry.env, entry.seed)
@@ -64,8 +53,8 @@ def steps_per_second(ckpt_path: str, config_id: str, episodes: int, k: int) -> t
 def study(ckpt_path: str, k: int) -> float:
     """Wall time (s) of the full study, its three suites sharing one pool of worker processes (``run_suites``)."""
     with tempfile.TemporaryDirectory() as out:
-        jobs = [(composed(name, [f"checkpoint={ckpt_path}", f"envs_per_worker={k}", "plots=false"]), Path(out) / name)
-                for name in STUDY]
+        overrides = [f"checkpoint={ckpt_path}", f"envs_per_worker={k}", "plots=false"]
+        jobs = [(evaluate_config(name, overrides), Path(out) / name) for name in STUDY]
         results = run_suites(jobs)
     for r in results:
         print(f"  {r['suite']:<13} {len(r['configurations']):>3} configurations, "

@@ -1,0 +1,277 @@
+"""Thesis §4.3 algorithm selection: Tables 11–13 from a multirun of ``algo × controlled env × seed``.
+
+    python train.py -m +experiment=algo_selection algo=sac,td3 \\
+        env=spherenav_controlled_static,spherenav_controlled_dynamic seed=1,2,3
+    python -m nrnh_torchrl.evaluation.algo_selection <multirun dir> [--episodes N] [--workers W]
+
+Every finished run below the folder is evaluated with deterministic actions on its own training env
+(``suite=trained_env``: Tables 11–12) and on the four unseen scenes (``suite=unseen``: Table 13), all runs on the
+same evaluation episodes (seeds disjoint from training, random starts), through one pool of worker processes.
+Suite results go to ``<run>/eval/<suite>/`` and are reused by a later call; the tables go to
+``algo_selection.md`` and ``algo_selection.csv`` in the multirun folder.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.evaluation.metrics import wilson_interval
+from nrnh_torchrl.evaluation.report import fmt, md_table
+
+SUITES = ("trained_env", "unseen")
+UNSEEN_IDS = ("UA", "UB", "UC", "UD")
+# Tables 11 and 12 (the thesis gives no n; Table 12's TD3 collision rate is printed as "0.01%")
+THESIS_CONTROLLED = {
+    "spherenav_controlled_static": {
+        "source": "Table 11",
+        "sac": {"success_rate": 1.00, "collision_rate": 0.00, "mean_return": 317.25, "mean_path_length": 8.92},
+        "td3": {"success_rate": 1.00, "collision_rate": 0.00, "mean_return": 316.64, "mean_path_length": 9.01},
+    },
+    "spherenav_controlled_dynamic": {
+        "source": "Table 12",
+        "sac": {"success_rate": 1.00, "collision_rate": 0.00, "mean_return": 338.85, "mean_path_length": 9.47},
+        "td3": {"success_rate": 1.00, "collision_rate": 0.0001, "mean_return": 320.0, "mean_path_length": 9.17},
+    },
+}
+METRICS = (("success_rate", "Success rate", 3), ("collision_rate", "Collision rate", 3),
+           ("mean_return", "Average reward", 2), ("mean_path_length", "Average path length (m)", 2))
+
+
+@dataclass(frozen=True)
+class Run:
+    """A finished training run of the multirun: where it is and what it trained."""
+
+    path: Path
+    env: str
+    algo: str
+    seed: int
+
+
+def find_runs(root: Path) -> list[Run]:
+    """Runs below ``root`` with a final ``summary.json``; one run per (env, algo, seed)."""
+    runs: dict[tuple[str, str, int], Run] = {}
+    for summary_path in sorted(Path(root).rglob("summary.json")):
+        if summary_path.parent.parent.name == "eval":  # a suite's folder, not a run
+            continue
+        summary = json.loads(summary_path.read_text())
+        if not summary.get("eval") or "algo" not in summary:
+            continue
+        run = Run(summary_path.parent, str(summary["env"]), str(summary["algo"]), int(summary["seed"]))
+        key = (run.env, run.algo, run.seed)
+        if key in runs:
+            raise ConfigError(f"two runs of env={run.env} algo={run.algo} seed={run.seed} below {root}: "
+                              f"{runs[key].path} and {run.path}; the report compares one setting per algo and env")
+        runs[key] = run
+    if not runs:
+        raise ConfigError(f"no finished training runs below {root}; expected <run>/summary.json")
+    return sorted(runs.values(), key=lambda r: (r.env, r.algo, r.seed))
+
+
+def suite_dir(run: Run, suite: str) -> Path:
+    return run.path / "eval" / suite
+
+
+def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str | int = "auto",
+                  force: bool = False, extra: Sequence[str] = ()) -> dict[tuple[Path, str], dict]:
+    """Both suites' results for every run; evaluates (all in one pool) only what has no ``results.json`` yet."""
+    from nrnh_torchrl.evaluation.compose import evaluate_config
+    from nrnh_torchrl.evaluation.suite_run import run_suites
+
+    overrides = [f"workers={workers}", "plots=false", *([f"episodes={episodes}"] if episodes else []), *extra]
+    jobs = []
+    for run in runs:
+        for suite in SUITES:
+            cfg = evaluate_config(suite, [f"checkpoint={run.path}", *overrides])
+            if force or _stale(suite_dir(run, suite) / "results.json", cfg):
+                jobs.append((cfg, suite_dir(run, suite)))
+    if jobs:
+        run_suites(jobs)
+    return {(run.path, suite): json.loads((suite_dir(run, suite) / "results.json").read_text())
+            for run in runs for suite in SUITES}
+
+
+def _stale(path: Path, cfg: Mapping) -> bool:
+    """Whether ``path`` lacks results of this evaluation (episodes, seed, the run's newest checkpoint)."""
+    if not path.is_file():
+        return True
+    from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint
+
+    old = json.loads(path.read_text())
+    episodes = cfg.get("episodes") or cfg["suite"]["episodes"]
+    return (old.get("episodes") != episodes or old.get("seed") != cfg["seed"]
+            or Path(old["checkpoint"]).resolve() != resolve_checkpoint(cfg["checkpoint"]).path.resolve())
+
+
+# ------------------------------------------------------------------------------------------------ tables
+def _cell(values: Sequence[float | None], nd: int) -> str:
+    """Mean over seeds, then each seed's value."""
+    vals = [v for v in values if v is not None]
+    if not vals:
+        return "–"
+    mean = sum(vals) / len(vals)
+    return fmt(mean, nd) if len(vals) == 1 else f"{fmt(mean, nd)} ({' / '.join(fmt(v, nd) for v in vals)})"
+
+
+def _pooled_ci(rows: Sequence[Mapping], rate: str = "success_rate") -> str:
+    k = sum(round(r[rate] * r["n"]) for r in rows)
+    n = sum(int(r["n"]) for r in rows)
+    lo, hi = wilson_interval(k, n)
+    return f"{k}/{n} [{lo:.3f}, {hi:.3f}]"
+
+
+def _algos(runs: Sequence[Run]) -> list[str]:
+    order = {"sac": 0, "td3": 1}
+    return sorted({r.algo for r in runs}, key=lambda a: (order.get(a, 2), a))
+
+
+def _rows(runs: Sequence[Run], results: Mapping, suite: str, config_id: str | None = None) -> list[Mapping]:
+    """The result row of ``config_id`` (the suite's only one when None) of each run, in seed order."""
+    out = []
+    for run in runs:
+        rows = results[(run.path, suite)]["configurations"]
+        out.append(rows[0] if config_id is None else next(r for r in rows if r["id"] == config_id))
+    return out
+
+
+def controlled_table(env: str, runs: Sequence[Run], results: Mapping) -> list[str]:
+    """Tables 11–12: each algorithm on its training env, beside the thesis's values."""
+    algos = _algos(runs)
+    thesis = THESIS_CONTROLLED.get(env, {})
+    per_algo = {a: _rows([r for r in runs if r.algo == a], results, "trained_env") for a in algos}
+    header = ["Metric", *(f"{a.upper()} (ours)" for a in algos),
+              *(f"{a.upper()} (thesis)" for a in ("sac", "td3") if a in thesis)]
+    body = []
+    for key, label, nd in METRICS:
+        body.append([label, *(_cell([m[key] for m in per_algo[a]], nd) for a in algos),
+                     *(fmt(thesis[a][key], nd) for a in ("sac", "td3") if a in thesis)])
+    body.append(["Success, all seeds pooled [95 % Wilson]", *(_pooled_ci(per_algo[a]) for a in algos),
+                 *("–" for a in ("sac", "td3") if a in thesis)])
+    body.append(["Seeds × episodes", *(f"{len(per_algo[a])} × {per_algo[a][0]['n']}" for a in algos),
+                 *("n not stated" for a in ("sac", "td3") if a in thesis)])
+    title = f"### {thesis.get('source', 'Controlled training')}: `{env}`"
+    return [title, "", *md_table(header, body)]
+
+
+def _unseen_thesis(results: Mapping, runs: Sequence[Run]) -> dict[str, dict]:
+    """Table 13's SAC and TD3 columns, as the unseen suite config carries them."""
+    first = results[(runs[0].path, "unseen")]
+    sac = {r["id"]: r.get("thesis") or {} for r in first["configurations"]}
+    td3 = (first.get("settings") or {}).get("thesis", {}).get("td3") or {}
+    return {"sac": sac, "td3": td3}
+
+
+def unseen_table(env: str, runs: Sequence[Run], results: Mapping) -> list[str]:
+    """Table 13 for the runs trained on ``env``: per scene, SR / CR / reward of each algorithm and the thesis's."""
+    algos = _algos(runs)
+    thesis = _unseen_thesis(results, runs)
+    ids = [r["id"] for r in results[(runs[0].path, "unseen")]["configurations"]]
+    header = ["Scene", *(f"{a.upper()} {m}" for a in algos for m in ("SR", "CR", "reward")),
+              *(f"thesis {a.upper()} {m}" for a in ("sac", "td3") for m in ("SR", "CR", "reward"))]
+    body, means = [], {a: {k: [] for k in ("success_rate", "collision_rate", "mean_return")} for a in algos}
+    for cid in ids:
+        row = [cid]
+        for a in algos:
+            ms = _rows([r for r in runs if r.algo == a], results, "unseen", cid)
+            for key, nd in (("success_rate", 3), ("collision_rate", 3), ("mean_return", 1)):
+                row.append(_cell([m[key] for m in ms], nd))
+                means[a][key].append(sum(m[key] for m in ms) / len(ms))
+        for a in ("sac", "td3"):
+            t = thesis[a].get(cid, {})
+            row += [fmt(t.get("success_rate")), fmt(t.get("collision_rate")), fmt(t.get("mean_return"), 1)]
+        body.append(row)
+    mean_row = ["**mean**"]
+    for a in algos:
+        mean_row += [fmt(sum(v) / len(v), nd) for v, nd in ((means[a]["success_rate"], 3),
+                                                            (means[a]["collision_rate"], 3),
+                                                            (means[a]["mean_return"], 1))]
+    for a in ("sac", "td3"):
+        ts = [thesis[a].get(cid, {}) for cid in ids]
+        mean_row += [fmt(_mean([t.get(k) for t in ts]), nd)
+                     for k, nd in (("success_rate", 3), ("collision_rate", 3), ("mean_return", 1))]
+    body.append(mean_row)
+    return [f"### Table 13: unseen scenes, agents trained on `{env}`", "", *md_table(header, body)]
+
+
+def _mean(values: Sequence[float | None]) -> float | None:
+    return None if not values or None in values else sum(values) / len(values)
+
+
+def csv_rows(runs: Sequence[Run], results: Mapping) -> list[dict]:
+    """A row per run, suite and configuration, with the Wilson interval of each rate."""
+    out = []
+    for run in runs:
+        for suite in SUITES:
+            for row in results[(run.path, suite)]["configurations"]:
+                out.append({"env": run.env, "algo": run.algo, "seed": run.seed, "suite": suite, "id": row["id"],
+                            "n": row["n"], "success_rate": row["success_rate"],
+                            "success_lo": row["success_ci"][0], "success_hi": row["success_ci"][1],
+                            "collision_rate": row["collision_rate"], "timeout_rate": row["timeout_rate"],
+                            "mean_return": row["mean_return"], "mean_length": row["mean_length"],
+                            "mean_path_length": row["mean_path_length"], "run_dir": str(run.path)})
+    return out
+
+
+def markdown(root: Path, runs: Sequence[Run], results: Mapping) -> str:
+    envs = sorted({r.env for r in runs})
+    frames = sorted({results[(r.path, "trained_env")]["checkpoint_frames"] for r in runs})
+    lines = [f"# Algorithm selection (thesis §4.3) of `{root}`", "",
+             "Deterministic actions; every run on the same evaluation episodes (random starts, seeds disjoint "
+             "from training). A cell is the mean over seeds, then each seed's value (seed order "
+             + ", ".join(str(s) for s in sorted({r.seed for r in runs})) + "). Checkpoint frames: "
+             + ", ".join(str(f) for f in frames) + ".", ""]
+    for env in envs:
+        lines += [*controlled_table(env, [r for r in runs if r.env == env], results), ""]
+    for env in envs:
+        lines += [*unseen_table(env, [r for r in runs if r.env == env], results), ""]
+    return "\n".join(lines)
+
+
+def algo_selection_report(root: Path, episodes: int | None = None, workers: str | int = "auto",
+                          force: bool = False, out_dir: Path | None = None,
+                          extra: Sequence[str] = ()) -> dict[str, Path]:
+    """Evaluate the multirun below ``root`` where needed and write ``algo_selection.md`` / ``.csv``."""
+    root = Path(root)
+    if not root.is_dir():
+        raise ConfigError(f"multirun dir {root} does not exist")
+    runs = find_runs(root)
+    results = evaluate_runs(runs, episodes, workers, force, extra)
+    out = Path(out_dir) if out_dir is not None else root
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"markdown": out / "algo_selection.md", "csv": out / "algo_selection.csv"}
+    paths["markdown"].write_text(markdown(root, runs, results))
+    rows = csv_rows(runs, results)
+    with open(paths["csv"], "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    return paths
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("multirun_dir", type=Path)
+    parser.add_argument("--episodes", type=int, default=None, help="episodes per configuration (suite default)")
+    parser.add_argument("--workers", default="auto", help="evaluation processes (auto = cores)")
+    parser.add_argument("--force", action="store_true", help="evaluate again even where results exist")
+    parser.add_argument("--out", type=Path, default=None, help="output folder (default: the multirun dir)")
+    parser.add_argument("overrides", nargs="*", help="further evaluate.py overrides, e.g. env_params={max_steps:600}")
+    args = parser.parse_args(argv)
+    try:
+        paths = algo_selection_report(args.multirun_dir, args.episodes, args.workers, args.force, args.out,
+                                      args.overrides)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        return 2
+    print(paths["markdown"].read_text(), flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
