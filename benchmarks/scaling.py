@@ -96,16 +96,8 @@ def update_ms(learner: object, rb: object, n: int) -> float:
     return 1e3 * (time.perf_counter() - t0) / n
 
 
-def table_update(updates: int, repeats: int) -> None:
-    from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
-
-    from nrnh_torchrl.algorithms import build_algorithm
-    from nrnh_torchrl.envs import make_env
-    from nrnh_torchrl.learner import Learner
-
-    env_cfg = OmegaConf.to_container(OmegaConf.load("conf/env/spherenav_stage1.yaml"))
-    env = make_env(env_cfg, None, 0, None)
-    size = 20_000
+def random_replay(env: object, size: int) -> object:
+    """``size`` random transitions shaped like ``env``'s, in a torchrl replay buffer's storage layout."""
     td = env.fake_tensordict().expand(size).clone()
     obs = td["observation"].shape[-1]
     td["observation"], td["next", "observation"] = torch.randn(size, obs), torch.randn(size, obs)
@@ -113,17 +105,37 @@ def table_update(updates: int, repeats: int) -> None:
     td["next", "reward"] = torch.randn(size, 1)
     td["next", "done"] = torch.rand(size, 1) < 0.01
     td["next", "terminated"] = td["next", "done"].clone()
-    data = td.select("observation", "action", ("next", "observation"), ("next", "reward"), ("next", "done"),
+    return td.select("observation", "action", ("next", "observation"), ("next", "reward"), ("next", "done"),
                      ("next", "terminated"))
-    cases = {}
-    for width in WIDTHS:
-        for batch in BATCHES:
-            cfg = OmegaConf.to_container(OmegaConf.load("conf/algo/sac.yaml"))
-            cfg.update(batch_size=batch, hidden_sizes=[width, width])
-            learner = Learner(build_algorithm(cfg, env))
-            rb = TensorDictReplayBuffer(storage=LazyTensorStorage(size), batch_size=batch)
-            rb.extend(data)
-            cases[(width, batch)] = lambda lr=learner, rb=rb: update_ms(lr, rb, updates)
+
+
+def sac_update_case(env: object, data: object, width: int, batch: int, updates: int,
+                    fast_losses: bool = False) -> Callable[[], float]:
+    """A timing case: ms per update of our SAC learner (conf/algo/sac.yaml at ``width``/``batch``) on ``data``."""
+    from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+
+    from nrnh_torchrl.algorithms import build_algorithm
+    from nrnh_torchrl.learner import Learner
+
+    cfg = OmegaConf.to_container(OmegaConf.load("conf/algo/sac.yaml"))
+    cfg.update(batch_size=batch, hidden_sizes=[width, width], fast_losses=fast_losses)
+    learner = Learner(build_algorithm(cfg, env))
+    rb = TensorDictReplayBuffer(storage=LazyTensorStorage(len(data)), batch_size=batch)
+    rb.extend(data)
+    return lambda: update_ms(learner, rb, updates)
+
+
+def stage1_env() -> object:
+    from nrnh_torchrl.envs import make_env
+
+    return make_env(OmegaConf.to_container(OmegaConf.load("conf/env/spherenav_stage1.yaml")), None, 0, None)
+
+
+def table_update(updates: int, repeats: int) -> None:
+    env = stage1_env()
+    data = random_replay(env, 20_000)
+    obs = data["observation"].shape[-1]
+    cases = {(w, b): sac_update_case(env, data, w, b, updates) for w in WIDTHS for b in BATCHES}
     env.close()
     med = interleaved(cases, repeats)
     print(f"\nSAC update ms vs batch size and width ({torch.get_num_threads()} torch thread(s), twin Q, "
