@@ -152,14 +152,18 @@ class Curriculum:
         first.close()
         logger = make_logger(self.plain["logger"], self.run_dir, f"curriculum_{self.plain['algo']['name']}_s{seed}")
         replay, norm_state = None, None
+        handed_over: Path | None = None
         try:
             for k, stage in enumerate(order):
                 done = self.state["stages"].get(stage)
                 if done is not None and done.get("finished"):
-                    # statistics (and, with train.save_replay_buffer, the replay) of finished stages live in
-                    # their checkpoints: a resumed run carries them into the next stage like an unbroken one
-                    norm_state, replay = self._carried_from(Path(done["checkpoint"]))
+                    handed_over = Path(done["checkpoint"])
                     continue
+                if handed_over is not None:
+                    # statistics (and, with train.save_replay_buffer, the replay) of the last finished stage live
+                    # in its checkpoint: a resumed run carries them into this stage like an unbroken one
+                    norm_state, replay = self._carried_from(handed_over)
+                    handed_over = None
                 phase = self._stage_phase(k, stage, parts, logger, replay, norm_state)
                 result = phase.run(final_eval=False)
                 decision = self._final_decision(stage, phase)
