@@ -160,9 +160,9 @@ class Curriculum:
                     handed_over = Path(done["checkpoint"])
                     continue
                 if handed_over is not None:
-                    # statistics (and, with train.save_replay_buffer, the replay) of the last finished stage live
-                    # in its checkpoint: a resumed run carries them into this stage like an unbroken one
-                    norm_state, replay = self._carried_from(handed_over)
+                    # the agent, its statistics (and, with train.save_replay_buffer, its replay) of the last
+                    # finished stage live in its checkpoint: a resumed run hands them over like an unbroken one
+                    norm_state, replay = self._hand_over(handed_over, parts)
                     handed_over = None
                 phase = self._stage_phase(k, stage, parts, logger, replay, norm_state)
                 result = phase.run(final_eval=False)
@@ -188,11 +188,20 @@ class Curriculum:
             logger.close()
         return self._summary()
 
-    def _carried_from(self, path: Path) -> tuple[dict | None, object]:
-        """Observation statistics and replay buffer a finished stage's checkpoint hands to the next stage."""
-        if not path.is_file() or not (self.cur["carry"]["obs_norm"] or self.cur["carry"]["replay"]):
-            return None, None
+    def _hand_over(self, path: Path, parts: AlgorithmParts) -> tuple[dict | None, object]:
+        """Put a finished stage's agent (weights, optimiser states) back into ``parts``, as an unbroken run has it.
+
+        Returns the observation statistics and replay buffer that the next stage carries (None where reset).
+        """
+        if not path.is_file():
+            raise CheckpointError(f"curriculum resume: the finished stage's checkpoint {path} is missing; the next "
+                                  "stage would start from untrained weights")
         state = torch.load(path, map_location="cpu", weights_only=False)
+        parts.loss.load_state_dict(state["learner"]["loss"])
+        for name, group in parts.groups.items():
+            group.optimizer.load_state_dict(state["learner"]["optimizers"][name])
+        for key, module in parts.extra_modules.items():
+            module.load_state_dict(state["extra_modules"][key])
         norm_state = state.get("obs_norm") if self.cur["carry"]["obs_norm"] else None
         replay = None
         if self.cur["carry"]["replay"] and state.get("replay") is not None:

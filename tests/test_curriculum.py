@@ -156,8 +156,12 @@ def test_resume_between_stages_carries_the_saved_replay(tmp_path, monkeypatch, s
     (tmp_path / STATE_FILE).write_text(json.dumps(state))
     for path in (tmp_path / "stage2" / "checkpoints").glob("ckpt_*.pt"):
         path.unlink()
+    s1_end = stage_probe[0]["end"]
     stage_probe.clear()
     resumed = curriculum_job(compose_cfg([f"resume={tmp_path}"]))
     (s2,) = stage_probe
     assert s2["start"]["replay"] == 500  # stage 1's transitions, read back from its last checkpoint
+    # and stage 1's trained agent, not freshly initialised weights
+    assert all(torch.equal(a, b) for a, b in zip(s1_end["actor"], s2["start"]["actor"], strict=True))
+    assert s2["start"]["log_alpha"] == s1_end["log_alpha"]
     assert resumed["stages"]["stage2"]["frames"] == 800
