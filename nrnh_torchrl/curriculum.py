@@ -4,7 +4,8 @@ Weights always carry from stage to stage; the replay buffer, the observation sta
 entropy coefficient carry or reset by ``curriculum.carry`` (the published code reset all three). Every
 gate evaluation and decision goes to ``gate_log.csv`` / ``gate_log.json``; each stage checkpoints into
 ``<run dir>/<stage>/checkpoints`` and ``curriculum_state.json`` records finished stages, so
-``resume=<run dir>`` continues mid-stage.
+``resume=<run dir>`` continues mid-stage. ``curriculum.start_from`` forks a curriculum: its first stage starts from
+a finished stage's agent, handed over as at a stage boundary.
 """
 
 from __future__ import annotations
@@ -98,7 +99,7 @@ def stage_config(plain: Mapping, stage: str) -> dict:
     cur = plain["curriculum"]
     _, hi, every = scaled_budget(cur, stage)
     cfg = copy.deepcopy(dict(plain))
-    if stage != cur["order"][0]:
+    if stage != cur["order"][0] or cur.get("start_from"):
         # the weights carry over: later stages explore with the policy instead of random actions
         cfg["train"]["init_random_frames"] = int(cur.get("later_init_random_frames", 0))
     cfg["env"] = cur["stages"][stage]
@@ -118,6 +119,22 @@ def reset_entropy(parts: AlgorithmParts, alpha_init: float) -> None:
         log_alpha.fill_(math.log(alpha_init))
     if "alpha" in parts.groups:
         parts.groups["alpha"].optimizer.state.clear()
+
+
+def start_checkpoint(start_from: str | None) -> Path | None:
+    """``curriculum.start_from``: a checkpoint file, or a stage / run folder whose newest good checkpoint is used."""
+    if not start_from:
+        return None
+    path = Path(start_from).expanduser()
+    if path.is_dir():
+        found = CheckpointManager(path).latest_good()
+        if found is None:
+            raise CheckpointError(f"curriculum.start_from={path}: no loadable checkpoint in it; give a finished "
+                                  "stage's folder (e.g. <run dir>/stage1) or one of its checkpoint files")
+        return found[0]
+    if not path.is_file():
+        raise CheckpointError(f"curriculum.start_from={path}: no such checkpoint file or stage folder")
+    return path
 
 
 class Curriculum:
@@ -152,7 +169,7 @@ class Curriculum:
         first.close()
         logger = make_logger(self.plain["logger"], self.run_dir, f"curriculum_{self.plain['algo']['name']}_s{seed}")
         replay, norm_state = None, None
-        handed_over: Path | None = None
+        handed_over = start_checkpoint(self.cur.get("start_from"))
         try:
             for k, stage in enumerate(order):
                 done = self.state["stages"].get(stage)
@@ -197,11 +214,15 @@ class Curriculum:
             raise CheckpointError(f"curriculum resume: the finished stage's checkpoint {path} is missing; the next "
                                   "stage would start from untrained weights")
         state = torch.load(path, map_location="cpu", weights_only=False)
-        parts.loss.load_state_dict(state["learner"]["loss"])
-        for name, group in parts.groups.items():
-            group.optimizer.load_state_dict(state["learner"]["optimizers"][name])
-        for key, module in parts.extra_modules.items():
-            module.load_state_dict(state["extra_modules"][key])
+        try:
+            parts.loss.load_state_dict(state["learner"]["loss"])
+            for name, group in parts.groups.items():
+                group.optimizer.load_state_dict(state["learner"]["optimizers"][name])
+            for key, module in parts.extra_modules.items():
+                module.load_state_dict(state["extra_modules"][key])
+        except (RuntimeError, KeyError, ValueError) as exc:
+            raise CheckpointError(f"checkpoint {path} does not hold an agent of this curriculum's algo and "
+                                  f"network sizes: {exc}") from exc
         norm_state = state.get("obs_norm") if self.cur["carry"]["obs_norm"] else None
         replay = None
         if self.cur["carry"]["replay"] and state.get("replay") is not None:
@@ -223,7 +244,7 @@ class Curriculum:
         norm = obs_normalizer(env)
         if norm is not None and norm_state is not None:
             norm.load_state_dict(norm_state)
-        if k > 0 and not self.cur["carry"]["entropy"]:
+        if (k > 0 or self.cur.get("start_from")) and not self.cur["carry"]["entropy"]:
             reset_entropy(parts, float(self.plain["algo"].get("alpha_init", 1.0)))
         lo, hi, _ = scaled_budget(self.cur, stage)
         stage_dir = self.run_dir / stage

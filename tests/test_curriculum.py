@@ -8,6 +8,7 @@ import torch
 
 from nrnh_torchrl.curriculum import STATE_FILE, curriculum_job
 from nrnh_torchrl.curriculum_gate import Gate
+from nrnh_torchrl.errors import CheckpointError
 from nrnh_torchrl.offpolicy import OffPolicyPhase
 from tests.conftest import compose_cfg
 
@@ -165,3 +166,22 @@ def test_resume_between_stages_carries_the_saved_replay(tmp_path, monkeypatch, s
     assert all(torch.equal(a, b) for a, b in zip(s1_end["actor"], s2["start"]["actor"], strict=True))
     assert s2["start"]["log_alpha"] == s1_end["log_alpha"]
     assert resumed["stages"]["stage2"]["frames"] == 800
+
+
+def test_fork_from_a_finished_stage(tmp_path, monkeypatch, stage_probe):
+    first, fork = tmp_path / "first", tmp_path / "fork"
+    run_curriculum(first, ["curriculum.order=[stage1]"], monkeypatch)
+    s1_end = stage_probe[0]["end"]
+    stage_probe.clear()
+    summary = run_curriculum(fork, ["curriculum.order=[stage2]", f"curriculum.start_from={first / 'stage1'}",
+                                    "curriculum.carry.entropy=false"], monkeypatch)
+    (s2,) = stage_probe
+    assert list(summary["stages"]) == ["stage2"]
+    # stage 2 starts from stage 1's trained agent, with the temperature reset as asked
+    assert all(torch.equal(a, b) for a, b in zip(s1_end["actor"], s2["start"]["actor"], strict=True))
+    assert s2["start"]["log_alpha"] == pytest.approx(0.0) != s1_end["log_alpha"]
+    # handed over as at a stage boundary: no random-action frames, an update per frame from the start
+    assert s2["end"]["updates"] - s2["start"]["updates"] == 800
+    with pytest.raises(CheckpointError, match="no such checkpoint file or stage folder"):
+        run_curriculum(tmp_path / "bad", ["curriculum.order=[stage2]", f"curriculum.start_from={tmp_path / 'x'}"],
+                       monkeypatch)

@@ -39,6 +39,10 @@ curriculum:
   # random-action frames at the start of every stage after the first (the first uses train.init_random_frames);
   # the weights carry over, so by default later stages explore with the policy from their first step
   later_init_random_frames: 0
+  # fork: the first stage of `order` starts from this finished stage's agent (a checkpoint file or a stage folder
+  # such as <run dir>/stage1), handed over as at a stage boundary (carry switches and later_init_random_frames
+  # apply), e.g. to compare carry against reset without training stage 1 again
+  start_from: null
   # what happens when a stage uses its maximum budget without passing the gate: advance | stop
   on_budget: advance
   # carried from stage to stage (true) or reset (false); the weights always carry.
