@@ -109,29 +109,41 @@ def updates_per_second(width: int, updates: int = 200) -> float:
     return updates / (time.perf_counter() - t0)
 
 
-def plot(rows: list[dict], path: Path) -> None:
+def width_panel(ax: object, rows: list[dict], ylabel: str, title: str) -> None:
+    """Success (with its Wilson interval) against hidden width, log2 axis."""
+    ax.errorbar([r["width"] for r in rows], [r["success_rate"] for r in rows],
+                yerr=[[r["success_rate"] - r["success_ci"][0] for r in rows],
+                      [r["success_ci"][1] - r["success_rate"] for r in rows]], marker="o", capsize=4)
+    ax.set_xscale("log", base=2)
+    ax.set(xlabel="hidden width (actor and critics [w, w])", ylabel=ylabel, ylim=(0, 1.05), title=title)
+
+
+def two_panels() -> tuple[object, object, object]:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8))
-    widths = [r["width"] for r in rows]
-    sr = [r["success_rate"] for r in rows]
-    err = [[r["success_rate"] - r["success_ci"][0] for r in rows],
-           [r["success_ci"][1] - r["success_rate"] for r in rows]]
-    left.errorbar(widths, sr, yerr=err, marker="o", capsize=4)
-    left.set_xscale("log", base=2)
-    left.set(xlabel="hidden width (actor and critics [w, w])", ylabel="evaluation success (95 % Wilson)",
-             ylim=(0, 1.05), title="NRNH-AR, car arena (a)")
-    for r in rows:
-        right.plot(range(1, len(r["train_curve"]) + 1), r["train_curve"], label=f"w = {r['width']}")
-    right.set(xlabel="DRL episode", ylabel=f"training success ({WINDOW}-ep. window)",
-              ylim=(0, 1.05))
-    right.legend()
+    return fig, left, right
+
+
+def save_figure(fig: object, path: Path) -> None:
+    import matplotlib.pyplot as plt
+
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def plot(rows: list[dict], path: Path) -> None:
+    fig, left, right = two_panels()
+    width_panel(left, rows, "evaluation success (95 % Wilson)", "NRNH-AR, car arena (a)")
+    for r in rows:
+        right.plot(range(1, len(r["train_curve"]) + 1), r["train_curve"], label=f"w = {r['width']}")
+    right.set(xlabel="DRL episode", ylabel=f"training success ({WINDOW}-ep. window)", ylim=(0, 1.05))
+    right.legend()
+    save_figure(fig, path)
 
 
 def main() -> None:

@@ -21,6 +21,7 @@ from pathlib import Path
 
 import torch
 import yaml
+from compute_efficiency import save_figure, two_panels, width_panel
 from scaling import interleaved, random_replay, sac_update_case
 
 from nrnh_torchrl.algorithms import build_algorithm
@@ -71,26 +72,14 @@ def width_row(width: int, runs: list[dict]) -> dict:
 
 
 def plot(rows: list[dict], path: Path, title: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.8))
-    left.errorbar([r["width"] for r in rows], [r["success_rate"] for r in rows],
-                  yerr=[[r["success_rate"] - r["success_ci"][0] for r in rows],
-                        [r["success_ci"][1] - r["success_rate"] for r in rows]], marker="o", capsize=4)
-    left.set_xscale("log", base=2)
-    left.set(xlabel="hidden width (actor and critics [w, w])", ylabel="final success (95 % Wilson)",
-             ylim=(0, 1.05), title=title)
+    fig, left, right = two_panels()
+    width_panel(left, rows, "final success (95 % Wilson)", title)
     for r in rows:
         right.plot([f / 1000 for f in r["frames"]], r["curve"], marker=".", label=f"w = {r['width']}")
     right.axhline(TARGET, color="grey", lw=0.8, ls="--")
     right.set(xlabel="training frames (k)", ylabel="evaluation success (mean over seeds)", ylim=(0, 1.05))
     right.legend()
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def main() -> None:

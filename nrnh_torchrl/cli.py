@@ -1,9 +1,11 @@
-"""Shared entry-point behaviour of ``train.py`` and ``evaluate.py``: user errors become one line and exit 2."""
+"""Shared entry-point behaviour of ``train.py``, ``evaluate.py`` and the report tools: user errors become one line
+and exit 2."""
 
 from __future__ import annotations
 
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from pathlib import Path
 
 from omegaconf import DictConfig
 
@@ -17,3 +19,14 @@ def run_or_exit(job: Callable[[DictConfig], object], cfg: DictConfig) -> None:
     except (ConfigError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         sys.exit(2)
+
+
+def report_or_exit(make: Callable[[], Mapping[str, Path]]) -> int:
+    """Run a report tool's ``make()`` and print the markdown it wrote; 2 with ``error: <message>`` on a user error."""
+    try:
+        paths = make()
+    except (ConfigError, CheckpointError) as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        return 2
+    print(paths["markdown"].read_text(), flush=True)
+    return 0

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import yaml
 
+from nrnh_torchrl.cli import report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.metrics import wilson_interval
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
@@ -183,13 +184,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=None, help="output folder (default: the multirun dir)")
     parser.add_argument("--resamples", type=int, default=10_000, help="bootstrap resamples")
     args = parser.parse_args(argv)
-    try:
-        paths = aggregate(args.multirun_dir, args.out, args.resamples)
-    except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr, flush=True)
-        return 2
-    print(paths["markdown"].read_text(), flush=True)
-    return 0
+    return report_or_exit(lambda: aggregate(args.multirun_dir, args.out, args.resamples))
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from nrnh_torchrl.cli import report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.metrics import wilson_interval
 from nrnh_torchrl.evaluation.report import fmt, md_table
@@ -263,14 +264,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=None, help="output folder (default: the multirun dir)")
     parser.add_argument("overrides", nargs="*", help="further evaluate.py overrides, e.g. env_params={max_steps:600}")
     args = parser.parse_args(argv)
-    try:
-        paths = algo_selection_report(args.multirun_dir, args.episodes, args.workers, args.force, args.out,
-                                      args.overrides)
-    except ConfigError as exc:
-        print(f"error: {exc}", file=sys.stderr, flush=True)
-        return 2
-    print(paths["markdown"].read_text(), flush=True)
-    return 0
+    return report_or_exit(lambda: algo_selection_report(args.multirun_dir, args.episodes, args.workers, args.force,
+                                                        args.out, args.overrides))
 
 
 if __name__ == "__main__":
