@@ -223,6 +223,7 @@ class Curriculum:
         except (RuntimeError, KeyError, ValueError) as exc:
             raise CheckpointError(f"checkpoint {path} does not hold an agent of this curriculum's algo and "
                                   f"network sizes: {exc}") from exc
+        log.info("agent handed over from %s (carry: %s)", path, self.cur["carry"])
         norm_state = state.get("obs_norm") if self.cur["carry"]["obs_norm"] else None
         replay = None
         if self.cur["carry"]["replay"] and state.get("replay") is not None:
