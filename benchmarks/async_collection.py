@@ -5,7 +5,7 @@ Runs the real off-policy phase (``nrnh_torchrl.runners.run_offpolicy``'s parts) 
 ratio (target ≥ 1.5×). Steady state = from the first collected batch to the last, so the spawn of the
 worker process (printed separately) and the random warm-up frames are not counted. One learner thread.
 
-    python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2]
+    python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2] [--fast-losses]
 """
 
 from __future__ import annotations
@@ -29,21 +29,23 @@ from nrnh_torchrl.run_logger import MetricLogger
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
-def plain_config(algo: str, frames: int, warmup: int, async_collection: bool) -> dict:
+def plain_config(algo: str, frames: int, warmup: int, async_collection: bool, fast_losses: bool = False) -> dict:
     from omegaconf import OmegaConf
 
     overrides = [f"algo={algo}", "env=spherenav_stage1", "reward=spherenav_curriculum", "logger=csv",
                  f"train.total_frames={frames}", "train.frames_per_batch=50", f"train.init_random_frames={warmup}",
                  "train.utd_ratio=1.0", f"train.checkpoint_every_frames={10 * frames}", "train.progress_bar=false",
-                 f"eval.every_frames={10 * frames}", "eval.episodes=1", f"++train.async_collection={async_collection}"]
+                 f"eval.every_frames={10 * frames}", "eval.episodes=1", f"++train.async_collection={async_collection}",
+                 f"algo.fast_losses={fast_losses}"]
     with initialize_config_dir(version_base="1.3", config_dir=str(CONF)):
         cfg = compose(config_name="train", overrides=overrides)
     return OmegaConf.to_container(cfg, resolve=True)
 
 
-def run_once(algo: str, frames: int, warmup: int, async_collection: bool) -> tuple[float, float]:
+def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
+             fast_losses: bool = False) -> tuple[float, float]:
     """(steady-state frames/s after the warm-up, seconds until the first batch arrived)."""
-    plain = plain_config(algo, frames, warmup, async_collection)
+    plain = plain_config(algo, frames, warmup, async_collection, fast_losses)
     env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
     train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"])
     eval_env = make_env(env_cfg, reward_cfg, seed + 1, plain["obs_norm"], frozen_norm=True)
@@ -77,16 +79,19 @@ def main() -> None:
     ap.add_argument("--frames", type=int, default=1500)
     ap.add_argument("--warmup", type=int, default=300, help="random frames before updates start")
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--fast-losses", action="store_true", help="algo.fast_losses=true (a faster learner)")
     args = ap.parse_args()
     torch.set_num_threads(1)
     print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
     runs: dict[bool, list[tuple[float, float]]] = {False: [], True: []}
     for _ in range(args.repeats):  # alternating, so drifting load hits both alike
         for mode in (False, True):
-            runs[mode].append(run_once(args.algo, args.frames, args.warmup, mode))
+            runs[mode].append(run_once(args.algo, args.frames, args.warmup, mode, args.fast_losses))
     fps = {m: statistics.median(r[0] for r in v) for m, v in runs.items()}
     first = {m: statistics.median(r[1] for r in v) for m, v in runs.items()}
-    print(f"\n{args.algo}, UTD 1, 50 frames per batch, {args.frames} frames ({args.warmup} random), 1 learner thread\n")
+    losses = "fast losses" if args.fast_losses else "stock losses"
+    print(f"\n{args.algo} ({losses}), UTD 1, 50 frames per batch, {args.frames} frames ({args.warmup} random), "
+          "1 learner thread\n")
     print("| collection | frames/s after warm-up | s to first batch |")
     print("|---|---|---|")
     print(f"| same process | {fps[False]:.1f} | {first[False]:.2f} |")
