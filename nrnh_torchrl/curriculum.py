@@ -31,7 +31,7 @@ from nrnh_torchrl.envs import make_env, obs_normalizer, reward_term_names
 from nrnh_torchrl.errors import CheckpointError, ConfigError
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
 from nrnh_torchrl.jobs import JOBS
-from nrnh_torchrl.learner import set_threads
+from nrnh_torchrl.learner import Learner, set_threads
 from nrnh_torchrl.offpolicy import OffPolicyPhase, make_replay
 from nrnh_torchrl.pipeline import hydra_run_dir
 from nrnh_torchrl.rng import seed_everything
@@ -94,12 +94,17 @@ def scaled_budget(cur: Mapping, stage: str) -> tuple[int, int, int]:
     return math.ceil(lo * scale), max(1, math.ceil(hi * scale)), every
 
 
+def receives_hand_over(cur: Mapping, stage: str) -> bool:
+    """Whether ``stage`` starts from a trained agent: every stage after the first, and the first of a fork."""
+    return stage != cur["order"][0] or bool(cur.get("start_from"))
+
+
 def stage_config(plain: Mapping, stage: str) -> dict:
     """The single-phase config one stage trains with: its env, its budget and the gate's evaluation sizes."""
     cur = plain["curriculum"]
     _, hi, every = scaled_budget(cur, stage)
     cfg = copy.deepcopy(dict(plain))
-    if stage != cur["order"][0] or cur.get("start_from"):
+    if receives_hand_over(cur, stage):
         # the weights carry over: later stages explore with the policy instead of random actions
         cfg["train"]["init_random_frames"] = int(cur.get("later_init_random_frames", 0))
     cfg["env"] = cur["stages"][stage]
@@ -215,9 +220,8 @@ class Curriculum:
                                   "stage would start from untrained weights")
         state = torch.load(path, map_location="cpu", weights_only=False)
         try:
-            parts.loss.load_state_dict(state["learner"]["loss"])
-            for name, group in parts.groups.items():
-                group.optimizer.load_state_dict(state["learner"]["optimizers"][name])
+            # the next stage's learner counts its updates from 0, as in an unbroken run
+            Learner(parts).load_state_dict(state["learner"])
             for key, module in parts.extra_modules.items():
                 module.load_state_dict(state["extra_modules"][key])
         except (RuntimeError, KeyError, ValueError) as exc:
@@ -245,7 +249,7 @@ class Curriculum:
         norm = obs_normalizer(env)
         if norm is not None and norm_state is not None:
             norm.load_state_dict(norm_state)
-        if (k > 0 or self.cur.get("start_from")) and not self.cur["carry"]["entropy"]:
+        if receives_hand_over(self.cur, stage) and not self.cur["carry"]["entropy"]:
             reset_entropy(parts, float(self.plain["algo"].get("alpha_init", 1.0)))
         lo, hi, _ = scaled_budget(self.cur, stage)
         stage_dir = self.run_dir / stage

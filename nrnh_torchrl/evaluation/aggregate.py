@@ -13,7 +13,7 @@ import argparse
 import csv
 import json
 import sys
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,7 +23,7 @@ from nrnh_torchrl.cli import report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.metrics import wilson_interval
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
-from nrnh_torchrl.evaluation.stats import bootstrap_ci, iqm
+from nrnh_torchrl.evaluation.stats import bootstrap_ci, iqm, mean_or_none
 
 SEED_KEYS = ("seed",)
 
@@ -113,13 +113,8 @@ def setting_row(setting: str, runs: Sequence[RunRecord], resamples: int = 10_000
             "success_mean": sum(sr) / len(sr), "success_mean_lo": mean_lo, "success_mean_hi": mean_hi,
             "success_iqm": iqm(sr), "success_iqm_lo": iqm_lo, "success_iqm_hi": iqm_hi,
             "collision_mean": sum(cr) / len(cr) if None not in cr else None,
-            "return_mean": _mean_of(r.eval.get("mean_return") for r in runs),
-            "length_mean": _mean_of(r.eval.get("mean_length") for r in runs)}
-
-
-def _mean_of(values: Iterable[float | None]) -> float | None:
-    vals = list(values)
-    return None if not vals or None in vals else sum(vals) / len(vals)
+            "return_mean": mean_or_none(r.eval.get("mean_return") for r in runs),
+            "length_mean": mean_or_none(r.eval.get("mean_length") for r in runs)}
 
 
 def _write_csv(path: Path, rows: Sequence[Mapping]) -> None:

@@ -25,9 +25,9 @@ from nrnh_torchrl.cli import report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.metrics import wilson_interval
 from nrnh_torchrl.evaluation.report import fmt, md_table
+from nrnh_torchrl.evaluation.stats import mean_or_none
 
 SUITES = ("trained_env", "unseen")
-UNSEEN_IDS = ("UA", "UB", "UC", "UD")
 # Tables 11 and 12 (the thesis gives no n; Table 12's TD3 collision rate is printed as "0.01%")
 THESIS_CONTROLLED = {
     "spherenav_controlled_static": {
@@ -41,6 +41,8 @@ THESIS_CONTROLLED = {
         "td3": {"success_rate": 1.00, "collision_rate": 0.0001, "mean_return": 320.0, "mean_path_length": 9.17},
     },
 }
+# Table 13's columns per algorithm: (result key, decimals)
+UNSEEN_COLUMNS = (("success_rate", 3), ("collision_rate", 3), ("mean_return", 1))
 METRICS = (("success_rate", "Success rate", 3), ("collision_rate", "Collision rate", 3),
            ("mean_return", "Average reward", 2), ("mean_path_length", "Average path length (m)", 2))
 
@@ -83,13 +85,15 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
                   force: bool = False, extra: Sequence[str] = ()) -> dict[tuple[Path, str], dict]:
     """Both suites' results for every run; evaluates (all in one pool) only what has no ``results.json`` yet."""
     from nrnh_torchrl.evaluation.compose import evaluate_config
+    from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint
     from nrnh_torchrl.evaluation.suite_run import run_suites
 
     overrides = [f"workers={workers}", "plots=false", *([f"episodes={episodes}"] if episodes else []), *extra]
     jobs = []
     for run in runs:
+        checkpoint = resolve_checkpoint(run.path).path.resolve()  # the run's newest good checkpoint
         for suite in SUITES:
-            cfg = evaluate_config(suite, [f"checkpoint={run.path}", *overrides])
+            cfg = evaluate_config(suite, [f"checkpoint={checkpoint}", *overrides])
             if force or _stale(suite_dir(run, suite) / "results.json", cfg):
                 jobs.append((cfg, suite_dir(run, suite)))
     if jobs:
@@ -99,15 +103,13 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
 
 
 def _stale(path: Path, cfg: Mapping) -> bool:
-    """Whether ``path`` lacks results of this evaluation (episodes, seed, the run's newest checkpoint)."""
+    """Whether ``path`` lacks results of this evaluation (episodes, seed, checkpoint file)."""
     if not path.is_file():
         return True
-    from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint
-
     old = json.loads(path.read_text())
     episodes = cfg.get("episodes") or cfg["suite"]["episodes"]
     return (old.get("episodes") != episodes or old.get("seed") != cfg["seed"]
-            or Path(old["checkpoint"]).resolve() != resolve_checkpoint(cfg["checkpoint"]).path.resolve())
+            or Path(old["checkpoint"]).resolve() != Path(cfg["checkpoint"]))
 
 
 # ------------------------------------------------------------------------------------------------ tables
@@ -175,33 +177,25 @@ def unseen_table(env: str, runs: Sequence[Run], results: Mapping) -> list[str]:
     ids = [r["id"] for r in results[(runs[0].path, "unseen")]["configurations"]]
     header = ["Scene", *(f"{a.upper()} {m}" for a in algos for m in ("SR", "CR", "reward")),
               *(f"thesis {a.upper()} {m}" for a in ("sac", "td3") for m in ("SR", "CR", "reward"))]
-    body, means = [], {a: {k: [] for k in ("success_rate", "collision_rate", "mean_return")} for a in algos}
+    body = []
+    means: dict[tuple[str, str], list[float]] = {(a, key): [] for a in algos for key, _ in UNSEEN_COLUMNS}
     for cid in ids:
         row = [cid]
         for a in algos:
             ms = _rows([r for r in runs if r.algo == a], results, "unseen", cid)
-            for key, nd in (("success_rate", 3), ("collision_rate", 3), ("mean_return", 1)):
+            for key, nd in UNSEEN_COLUMNS:
                 row.append(_cell([m[key] for m in ms], nd))
-                means[a][key].append(sum(m[key] for m in ms) / len(ms))
+                means[a, key].append(mean_or_none(m[key] for m in ms))
         for a in ("sac", "td3"):
             t = thesis[a].get(cid, {})
-            row += [fmt(t.get("success_rate")), fmt(t.get("collision_rate")), fmt(t.get("mean_return"), 1)]
+            row += [fmt(t.get(key), nd) for key, nd in UNSEEN_COLUMNS]
         body.append(row)
-    mean_row = ["**mean**"]
-    for a in algos:
-        mean_row += [fmt(sum(v) / len(v), nd) for v, nd in ((means[a]["success_rate"], 3),
-                                                            (means[a]["collision_rate"], 3),
-                                                            (means[a]["mean_return"], 1))]
+    mean_row = ["**mean**", *(fmt(mean_or_none(means[a, key]), nd) for a in algos for key, nd in UNSEEN_COLUMNS)]
     for a in ("sac", "td3"):
         ts = [thesis[a].get(cid, {}) for cid in ids]
-        mean_row += [fmt(_mean([t.get(k) for t in ts]), nd)
-                     for k, nd in (("success_rate", 3), ("collision_rate", 3), ("mean_return", 1))]
+        mean_row += [fmt(mean_or_none(t.get(key) for t in ts), nd) for key, nd in UNSEEN_COLUMNS]
     body.append(mean_row)
     return [f"### Table 13: unseen scenes, agents trained on `{env}`", "", *md_table(header, body)]
-
-
-def _mean(values: Sequence[float | None]) -> float | None:
-    return None if not values or None in values else sum(values) / len(values)
 
 
 def csv_rows(runs: Sequence[Run], results: Mapping) -> list[dict]:

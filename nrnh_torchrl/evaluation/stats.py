@@ -7,9 +7,15 @@ as scipy.stats.trim_mean(x, 0.25) does) is robust to one outlying seed.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
+
+
+def mean_or_none(values: Iterable[float | None]) -> float | None:
+    """The mean, or None when there are no values or one is missing (a report cell shows '–')."""
+    vals = list(values)
+    return None if not vals or None in vals else sum(vals) / len(vals)
 
 
 def iqm(values: Sequence[float]) -> float:
