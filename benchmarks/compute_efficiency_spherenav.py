@@ -9,6 +9,8 @@ of the runs' config, one thread, medians of alternating repeats measured in this
 
     python train.py -m +experiment=stage1_sac 'algo.hidden_sizes=[32,32],[64,64],[128,128],[256,256]' seed=1
     python benchmarks/compute_efficiency_spherenav.py --runs <run dir> [<run dir> ...] --out results/eff_spherenav
+
+``--stage stage2`` reads curriculum runs instead (e.g. stage-2 forks of those stage-1 agents, one per width).
 """
 
 from __future__ import annotations
@@ -32,16 +34,28 @@ from nrnh_torchrl.models.flops import count_flops
 TARGET = 0.90
 
 
-def read_run(run_dir: Path) -> dict:
-    """Width, seed, algo config, env config and evaluation history of one finished run."""
+def read_run(run_dir: Path, stage: str | None = None) -> dict:
+    """Width, seed, algo config, env config and evaluation history of one finished run.
+
+    With ``stage``, ``run_dir`` is a curriculum run and that stage's gate evaluations are its history.
+    """
     cfg = yaml.safe_load((run_dir / ".hydra" / "config.yaml").read_text())
     summary = json.loads((run_dir / "summary.json").read_text())
     widths = set(cfg["algo"]["hidden_sizes"])
     if len(widths) != 1:
         raise SystemExit(f"{run_dir}: hidden_sizes={cfg['algo']['hidden_sizes']} is not [w, w, ...]")
-    return {"dir": str(run_dir), "width": widths.pop(), "seed": summary["seed"], "algo": cfg["algo"],
-            "env": cfg["env"], "eval": summary["eval"], "history": summary["eval_history"],
-            "wall_s": summary.get("wall_time_s")}
+    run = {"dir": str(run_dir), "width": widths.pop(), "seed": summary["seed"], "algo": cfg["algo"]}
+    if stage is None:
+        return {**run, "env": cfg["env"], "eval": summary["eval"], "history": summary["eval_history"],
+                "wall_s": summary.get("wall_time_s")}
+    done = summary.get("stages", {}).get(stage)
+    if done is None:
+        raise SystemExit(f"{run_dir}: --stage {stage} did not run there; its stages: "
+                         f"{', '.join(summary.get('stages', {})) or 'none (not a curriculum run)'}")
+    gates = json.loads((run_dir / "gate_log.json").read_text())
+    history = [{"frames": g["stage_frames"], "success_rate": g["success_rate"]} for g in gates if g["stage"] == stage]
+    return {**run, "env": cfg["curriculum"]["stages"][stage], "eval": done["eval"], "history": history,
+            "wall_s": done.get("wall_time_s")}
 
 
 def decision_cost(algo_cfg: dict, env_cfg: dict) -> dict:
@@ -87,11 +101,12 @@ def main() -> None:
     parser.add_argument("--runs", type=Path, nargs="+", required=True, help="finished training run folders")
     parser.add_argument("--updates", type=int, default=100, help="updates per timing")
     parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--stage", help="the runs are curriculum runs: report this stage (e.g. stage2)")
     parser.add_argument("--out", type=Path, default=Path("results/efficiency_spherenav"))
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     print(f"load average {os.getloadavg()[0]:.2f}, {os.cpu_count()} cores", flush=True)
-    runs = [read_run(p) for p in args.runs]
+    runs = [read_run(p, args.stage) for p in args.runs]
     by_width: dict[int, list[dict]] = {}
     for r in runs:
         by_width.setdefault(r["width"], []).append(r)
