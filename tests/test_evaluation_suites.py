@@ -138,3 +138,19 @@ def test_unseen_scenes_of_table_13_build_valid_envs():
     assert len(layouts["UA"]) == 4 and len(layouts["UC"]) == 0 and len(layouts["UD"]) == 2
     assert layouts["UD"] != [tuple(b.center) for b in trained.layout.boxes]  # UD: the boxes moved
     trained.close()
+
+
+def test_curriculum_stages_suite_is_table_5_and_each_stage_env():
+    from envs.sphere_nav_presets import STAGES
+
+    s = suite("curriculum_stages")
+    assert [e.id for e in s.entries] == [f"ST{k}" for k in STAGES] and s.episodes == 100
+    for k, e in zip(STAGES, s.entries, strict=True):
+        assert {key: e.env["params"][key] for key in KEYS} == pytest.approx(STAGES[k])
+        # apart from the preset's name, the same env as training on that stage (env=spherenav_stage<k>)
+        stage_env = compose_cfg([f"env=spherenav_stage{k}"]).env.params
+        assert {**e.env["params"], "preset": None} == {**stage_env, "preset": None}
+        assert e.thesis["n"] == 100
+    names = ("zero_shot", "stress_sweep", "unseen", "curriculum_stages")
+    seeds = [e.seed for name in names for e in suite(name).entries]
+    assert len(set(seeds)) == len(seeds)
