@@ -179,13 +179,14 @@ def failure_table(result: Mapping) -> list[str]:
 
 def markdown_report(result: Mapping) -> str:
     kind, name = result["kind"], result["suite"]
+    source = (result["settings"].get("thesis") or {}).get("source", "–")
     lines = [f"# Suite `{name}`", "",
              f"- checkpoint: `{result['checkpoint']}` ({result['checkpoint_frames']} frames, trained on "
              f"`{result['trained_env']}`, algo `{result['algo']}`)",
              f"- episodes per configuration: {result['episodes']}; base seed {result['seed']} "
              "(per-configuration seeds: nrnh_torchrl/evaluation/suites.py); deterministic actions",
              f"- workers: {result['workers']}; suite wall time: {result['wall_time_s']:.1f} s",
-             f"- thesis values: {(result['settings'].get('thesis') or {}).get('source', '–')}, "
+             f"- thesis values: {source}, "
              f"n = {(result['settings'].get('thesis') or {}).get('n', '–')} per configuration", ""]
     if kind == "warm_up":
         lines += ["## Warm-up fine-tuning (Table 17)", "", *warm_up_table(result), "", *warm_up_facts(result), ""]
@@ -193,7 +194,8 @@ def markdown_report(result: Mapping) -> str:
         lines += ["## Stress sweep by axis (Table 18)", "", *stress_summary_table(result), "",
                   "## Stress sweep configurations", "", *stress_table(result), ""]
     else:
-        lines += ["## Zero-shot generalisation (Table 16)", "", *zero_shot_table(result), ""]
+        # zero_shot, unseen, trained_env, curriculum_stages: one row per configuration
+        lines += [f"## Configurations, beside thesis {source}", "", *zero_shot_table(result), ""]
     lines += ["## Failure kinds", "", *failure_table(result), ""]
     return "\n".join(lines)
 
