@@ -179,7 +179,8 @@ def failure_table(result: Mapping) -> list[str]:
 
 def markdown_report(result: Mapping) -> str:
     kind, name = result["kind"], result["suite"]
-    source = (result["settings"].get("thesis") or {}).get("source", "–")
+    thesis = result["settings"].get("thesis") or {}
+    source = thesis.get("source", "–")
     lines = [f"# Suite `{name}`", "",
              f"- checkpoint: `{result['checkpoint']}` ({result['checkpoint_frames']} frames, trained on "
              f"`{result['trained_env']}`, algo `{result['algo']}`)",
@@ -187,7 +188,7 @@ def markdown_report(result: Mapping) -> str:
              "(per-configuration seeds: nrnh_torchrl/evaluation/suites.py); deterministic actions",
              f"- workers: {result['workers']}; suite wall time: {result['wall_time_s']:.1f} s",
              f"- thesis values: {source}, "
-             f"n = {(result['settings'].get('thesis') or {}).get('n', '–')} per configuration", ""]
+             f"n = {thesis.get('n', '–')} per configuration", ""]
     if kind == "warm_up":
         lines += ["## Warm-up fine-tuning (Table 17)", "", *warm_up_table(result), "", *warm_up_facts(result), ""]
     elif "axes" in result["settings"]:
