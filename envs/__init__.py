@@ -1,6 +1,6 @@
 """Gymnasium environments (PyBullet + NumPy only; nothing here imports torch).
 
-Importing this package registers ``SphereNav-v0``.
+Importing this package registers ``SphereNav-v0``, ``SphereNavMixture-v0``, ``UR3Reach-v0`` and ``CarSearch-v0``.
 """
 
 import gymnasium
@@ -11,6 +11,9 @@ __all__ = ["SphereNavEnv"]
 
 if "SphereNav-v0" not in gymnasium.registry:
     gymnasium.register(id="SphereNav-v0", entry_point="envs.sphere_nav:SphereNavEnv")
+
+if "SphereNavMixture-v0" not in gymnasium.registry:
+    gymnasium.register(id="SphereNavMixture-v0", entry_point="envs.stage_mixture:StageMixtureEnv")
 
 if "UR3Reach-v0" not in gymnasium.registry:
     gymnasium.register(id="UR3Reach-v0", entry_point="envs.ur3_reach:UR3ReachEnv")

@@ -6,9 +6,13 @@ import math
 import pytest
 import torch
 
+from envs.sphere_nav import SphereNavEnv
+from envs.stage_mixture import StageMixtureEnv
 from nrnh_torchrl.curriculum import STATE_FILE, curriculum_job
 from nrnh_torchrl.curriculum_gate import Gate
-from nrnh_torchrl.errors import CheckpointError
+from nrnh_torchrl.curriculum_rehearsal import rehearsed_stages, training_env_config
+from nrnh_torchrl.envs import gym_unwrapped
+from nrnh_torchrl.errors import CheckpointError, ConfigError
 from nrnh_torchrl.offpolicy import OffPolicyPhase
 from tests.conftest import compose_cfg
 
@@ -185,3 +189,51 @@ def test_fork_from_a_finished_stage(tmp_path, monkeypatch, stage_probe):
     with pytest.raises(CheckpointError, match="no such checkpoint file or stage folder"):
         run_curriculum(tmp_path / "bad", ["curriculum.order=[stage2]", f"curriculum.start_from={tmp_path / 'x'}"],
                        monkeypatch)
+
+
+def test_rehearsal_trains_later_stages_on_a_mixture_and_gates_on_the_stage(tmp_path, monkeypatch):
+    seen = []
+    original = OffPolicyPhase.run
+
+    def probe(self, *args, **kwargs):
+        out = original(self, *args, **kwargs)
+        seen.append((gym_unwrapped(self.train_env), gym_unwrapped(self.eval_env)))
+        return out
+
+    monkeypatch.setattr(OffPolicyPhase, "run", probe)
+    summary = run_curriculum(tmp_path, ["curriculum.rehearsal.fraction=0.5"], monkeypatch)
+    (train1, eval1), (train2, eval2) = seen
+    # stage 1 has nothing before it; stage 2 trains on stages 2 and 1 half-and-half, and is gated on stage 2 alone
+    assert isinstance(train1, SphereNavEnv) and isinstance(eval1, SphereNavEnv)
+    assert isinstance(train2, StageMixtureEnv) and list(train2.weights) == [0.5, 0.5]
+    assert [m.preset for m in train2.members] == ["stage2", "stage1"]
+    assert isinstance(eval2, SphereNavEnv) and eval2.preset == "stage2"
+    assert summary["stages"]["stage2"]["frames"] == 800
+
+
+def test_rehearsal_config_choices():
+    cur = compose_cfg(CUR)["curriculum"]
+    cur = {**cur, "rehearsal": {"fraction": 0.3, "stages": None}}
+    assert rehearsed_stages(cur, "stage1") == []
+    assert rehearsed_stages(cur, "stage4") == ["stage1", "stage2", "stage3"]
+    assert training_env_config(cur, "stage1") is cur["stages"]["stage1"]
+    mix = training_env_config(cur, "stage3")
+    assert mix["params"]["weights"] == pytest.approx([0.7, 0.15, 0.15])
+    assert [m["preset"] for m in mix["params"]["members"]] == ["stage3", "stage1", "stage2"]
+    only = {**cur, "rehearsal": {"fraction": 0.3, "stages": ["stage1", "stage6"]}}
+    assert rehearsed_stages(only, "stage6") == ["stage1"]
+    off = {**cur, "rehearsal": {"fraction": 0.0, "stages": None}}
+    assert training_env_config(off, "stage5") is cur["stages"]["stage5"]
+
+
+@pytest.mark.parametrize(
+    "override, match",
+    [
+        ("curriculum.rehearsal.fraction=1.0", r"rehearsal.fraction=1.0 is invalid; allowed: a number in \[0, 1\)"),
+        ("curriculum.rehearsal.fraction=-0.1", "fraction=-0.1 is invalid"),
+        ("curriculum.rehearsal.stages=[stage9]", "rehearsal.stages names 'stage9'; known stages: stage1, stage2"),
+    ],
+)
+def test_bad_rehearsal_config_fails_at_start(tmp_path, monkeypatch, override, match):
+    with pytest.raises(ConfigError, match=match):
+        run_curriculum(tmp_path, [override], monkeypatch)

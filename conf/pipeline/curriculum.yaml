@@ -52,6 +52,14 @@ curriculum:
     obs_norm: true
     entropy: true
 
+  # rehearsal (not in the thesis): each stage draws this share of its training episodes from earlier stages'
+  # scenes, split evenly among them, against forgetting them (README "Rehearsal"); the gate evaluates the stage
+  # alone. stages: the ones rehearsed (null = every stage listed before this one in curriculum.stages, which
+  # includes a fork's parent stages).
+  rehearsal:
+    fraction: 0.0
+    stages: null
+
   # Thesis Table 14 (100 evaluation episodes per stage), beside ours in <run dir>/curriculum.md
   thesis:
     source: Table 14
