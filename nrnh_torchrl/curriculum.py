@@ -27,7 +27,7 @@ from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.checkpoint import CheckpointManager, expand_replay_state
 from nrnh_torchrl.config_check import check_config
 from nrnh_torchrl.curriculum_gate import Gate, GateDecision
-from nrnh_torchrl.curriculum_rehearsal import rehearsal_fraction, rehearsed_stages, training_env_config
+from nrnh_torchrl.curriculum_rehearsal import training_env_config
 from nrnh_torchrl.envs import make_env, obs_normalizer, reward_term_names
 from nrnh_torchrl.errors import CheckpointError, ConfigError
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
@@ -155,8 +155,7 @@ class Curriculum:
                     f"curriculum.order names {stage!r}; known stages: {', '.join(self.cur['stages'])}"
                 )
             scaled_budget(self.cur, stage)
-            rehearsed_stages(self.cur, stage)
-        rehearsal_fraction(self.cur)
+            training_env_config(self.cur, stage)  # checks the rehearsal settings
         if self.cur["on_budget"] not in ("advance", "stop"):
             raise ConfigError(f"curriculum.on_budget={self.cur['on_budget']!r} is invalid; allowed: advance, stop")
         self.gate = Gate.from_cfg(self.cur["gate"])
