@@ -1,4 +1,4 @@
-"""Statistics over seeds: the interquartile mean and percentile-bootstrap confidence intervals.
+"""Statistics over seeds (the interquartile mean, percentile-bootstrap intervals) and a paired test of two agents.
 
 With a handful of seeds per setting, the spread between seeds, not the episodes within one, dominates the
 uncertainty; the bootstrap resamples seeds. The IQM (the mean of the middle half, trimming 25 % at each end,
@@ -7,6 +7,7 @@ as scipy.stats.trim_mean(x, 0.25) does) is robust to one outlying seed.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable, Sequence
 
 import numpy as np
@@ -46,3 +47,18 @@ def bootstrap_ci(
     alpha = (1 - confidence) / 2
     lo, hi = np.quantile(stats, [alpha, 1 - alpha])
     return float(lo), float(hi)
+
+
+def mcnemar_exact(only_a: int, only_b: int) -> float:
+    """Two-sided exact McNemar p: a binomial(n = only_a + only_b, 1/2) test on the discordant pairs.
+
+    With two agents run on the same episodes, only the episodes that one solved and the other did not say
+    anything about which is better; 1.0 when there are none.
+    """
+    if only_a < 0 or only_b < 0:
+        raise ValueError(f"discordant counts ({only_a}, {only_b}) are invalid; allowed: integers >= 0")
+    n, k = only_a + only_b, min(only_a, only_b)
+    if n == 0:
+        return 1.0
+    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2.0**n
+    return min(1.0, 2.0 * tail)
