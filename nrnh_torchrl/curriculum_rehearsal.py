@@ -48,7 +48,7 @@ def training_env_config(cur: Mapping, stage: str) -> Mapping[str, Any]:
         return own
     members = [stage, *earlier]
     for name in members:
-        if cur["stages"][name].get("id") != own.get("id") or own.get("id") != "SphereNav-v0":
+        if cur["stages"][name].get("id") != "SphereNav-v0":
             raise ConfigError(f"curriculum.rehearsal mixes SphereNav stages only; stage {name!r} has env id "
                               f"{cur['stages'][name].get('id')!r}")
     weights = [1.0 - f] + [f / len(earlier)] * len(earlier)

@@ -23,11 +23,6 @@ from nrnh_torchrl.evaluation.stats import mcnemar_exact
 from nrnh_torchrl.evaluation.trajectories import Trajectory, load_trajectories
 
 
-def succeeded(t: Trajectory) -> bool:
-    """The env's success rule: no collision, and the last goal distance inside the success radius."""
-    return t.hit == 0 and float(t.goal_distance[-1]) < t.success_radius
-
-
 def same_episode(a: Trajectory, b: Trajectory) -> bool:
     return (np.array_equal(a.positions[0], b.positions[0]) and np.array_equal(a.goal, b.goal)
             and np.array_equal(a.boxes, b.boxes) and np.array_equal(a.cylinders[0], b.cylinders[0]))
@@ -41,8 +36,8 @@ def compare_configuration(name: str, a: Sequence[Trajectory], b: Sequence[Trajec
         if not same_episode(ta, tb):
             raise ConfigError(f"configuration {name}, episode {i}: A and B did not run the same episode (start, "
                               "goal or obstacles differ); evaluate both with the same suite, seed and env_params")
-    sa = np.array([succeeded(t) for t in a])
-    sb = np.array([succeeded(t) for t in b])
+    sa = np.array([t.succeeded for t in a])
+    sb = np.array([t.succeeded for t in b])
     only_a, only_b = int(np.sum(sa & ~sb)), int(np.sum(sb & ~sa))
     return {"configuration": name, "n": len(a), "success_a": float(sa.mean()), "success_b": float(sb.mean()),
             "only_a": only_a, "only_b": only_b, "p": mcnemar_exact(only_a, only_b)}

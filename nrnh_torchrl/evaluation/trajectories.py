@@ -38,6 +38,11 @@ class Trajectory:
         """Metres travelled: the sum of the step displacements."""
         return path_length(self.positions)
 
+    @property
+    def succeeded(self) -> bool:
+        """The env's success rule, read back from the path: no collision, last goal distance inside the radius."""
+        return self.hit == 0 and float(self.goal_distance[-1]) < self.success_radius
+
 
 def _cylinder_centres(g: gym.Env) -> np.ndarray:
     layout = getattr(g, "layout", None)
