@@ -5,7 +5,11 @@ Runs the real off-policy phase (``nrnh_torchrl.runners.run_offpolicy``'s parts) 
 ratio (target ≥ 1.5×). Steady state = from the first collected batch to the last, so the spawn of the
 worker process (printed separately) and the random warm-up frames are not counted. One learner thread.
 
-    python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2] [--fast-losses]
+    python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2] [--fast-losses] [--width 256]
+
+The smaller the networks (``--width``), the larger collection's share of a frame, and the more there is to overlap.
+``--stock-norm`` adds a third contestant: the single-process loop with torchrl's own VecNormV2 in the training
+env instead of LeanVecNorm (``nrnh_torchrl/running_norm.py``), which shows what that change buys end to end.
 """
 
 from __future__ import annotations
@@ -29,32 +33,34 @@ from nrnh_torchrl.run_logger import MetricLogger
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
-def plain_config(algo: str, frames: int, warmup: int, async_collection: bool, fast_losses: bool = False) -> dict:
+def plain_config(algo: str, frames: int, warmup: int, async_collection: bool, fast_losses: bool = False,
+                 width: int = 256) -> dict:
     from omegaconf import OmegaConf
 
     overrides = [f"algo={algo}", "env=spherenav_stage1", "reward=spherenav_curriculum", "logger=csv",
                  f"train.total_frames={frames}", "train.frames_per_batch=50", f"train.init_random_frames={warmup}",
                  "train.utd_ratio=1.0", f"train.checkpoint_every_frames={10 * frames}", "train.progress_bar=false",
                  f"eval.every_frames={10 * frames}", "eval.episodes=1", f"++train.async_collection={async_collection}",
-                 f"algo.fast_losses={fast_losses}"]
+                 f"algo.fast_losses={fast_losses}", f"algo.hidden_sizes=[{width},{width}]"]
     with initialize_config_dir(version_base="1.3", config_dir=str(CONF)):
         cfg = compose(config_name="train", overrides=overrides)
     return OmegaConf.to_container(cfg, resolve=True)
 
 
 def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
-             fast_losses: bool = False) -> tuple[float, float]:
+             fast_losses: bool = False, width: int = 256, lean_norm: bool = True) -> tuple[float, float]:
     """(steady-state frames/s after the warm-up, seconds until the first batch arrived)."""
-    plain = plain_config(algo, frames, warmup, async_collection, fast_losses)
+    plain = plain_config(algo, frames, warmup, async_collection, fast_losses, width)
     env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
-    train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"])
+    train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"], lean_norm=lean_norm)
     eval_env = make_env(env_cfg, reward_cfg, seed + 1, plain["obs_norm"], frozen_norm=True)
     parts = build_algorithm(plain["algo"], train_env)
     stamps: list[tuple[float, int]] = []
     with tempfile.TemporaryDirectory() as tmp:
         phase = OffPolicyPhase(plain, Path(tmp), train_env, eval_env, parts, MetricLogger(None),
                                reward_term_names(train_env),
-                               env_factory=partial(make_env, env_cfg, reward_cfg, seed, plain["obs_norm"]))
+                               env_factory=partial(make_env, env_cfg, reward_cfg, seed, plain["obs_norm"],
+                                                   lean_norm=lean_norm))
         record = phase._record_episodes
 
         def stamped(episodes: list) -> None:  # called once per collected batch, before its updates
@@ -80,23 +86,33 @@ def main() -> None:
     ap.add_argument("--warmup", type=int, default=300, help="random frames before updates start")
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--fast-losses", action="store_true", help="algo.fast_losses=true (a faster learner)")
+    ap.add_argument("--width", type=int, default=256, help="hidden width of actor and critics (two layers)")
+    ap.add_argument("--stock-norm", action="store_true", help="also the single-process loop with torchrl's VecNormV2")
     args = ap.parse_args()
     torch.set_num_threads(1)
     print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
-    runs: dict[bool, list[tuple[float, float]]] = {False: [], True: []}
-    for _ in range(args.repeats):  # alternating, so drifting load hits both alike
-        for mode in (False, True):
-            runs[mode].append(run_once(args.algo, args.frames, args.warmup, mode, args.fast_losses))
+    # (async collection, lean normaliser) per contestant
+    modes = {"same process": (False, True), "own process (async)": (True, True)}
+    if args.stock_norm:
+        modes["same process, torchrl VecNormV2"] = (False, False)
+    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in modes}
+    for _ in range(args.repeats):  # alternating, so drifting load hits all alike
+        for name, (async_mode, lean) in modes.items():
+            runs[name].append(run_once(args.algo, args.frames, args.warmup, async_mode, args.fast_losses, args.width,
+                                       lean))
     fps = {m: statistics.median(r[0] for r in v) for m, v in runs.items()}
     first = {m: statistics.median(r[1] for r in v) for m, v in runs.items()}
     losses = "fast losses" if args.fast_losses else "stock losses"
-    print(f"\n{args.algo} ({losses}), UTD 1, 50 frames per batch, {args.frames} frames ({args.warmup} random), "
-          "1 learner thread\n")
+    print(f"\n{args.algo} ({losses}), {args.width} x {args.width}, UTD 1, 50 frames per batch, {args.frames} frames "
+          f"({args.warmup} random), 1 learner thread\n")
     print("| collection | frames/s after warm-up | s to first batch |")
     print("|---|---|---|")
-    print(f"| same process | {fps[False]:.1f} | {first[False]:.2f} |")
-    print(f"| own process (async) | {fps[True]:.1f} | {first[True]:.2f} |")
-    print(f"\nasync / sync frames/s: {fps[True] / fps[False]:.2f}")
+    for name in modes:
+        print(f"| {name} | {fps[name]:.1f} | {first[name]:.2f} |")
+    print(f"\nasync / sync frames/s: {fps['own process (async)'] / fps['same process']:.2f}")
+    if args.stock_norm:
+        print(f"LeanVecNorm / VecNormV2 frames/s, same process: "
+              f"{fps['same process'] / fps['same process, torchrl VecNormV2']:.2f}")
     print(f"load average (1, 5, 15 min) at end: {os.getloadavg()}")
 
 

@@ -30,6 +30,7 @@ from torchrl.envs.transforms import VecNormV2
 import envs as _registered_envs  # noqa: F401  (registers our gymnasium ids)
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.info_reader import NumpyInfoReader, info_spec_from_sample
+from nrnh_torchrl.running_norm import LeanVecNorm
 
 OBS_KEY = "observation"
 # the un-normalised observation a training env also returns when ``obs_norm.replay: raw`` (see
@@ -101,12 +102,14 @@ def make_env(
     seed: int,
     obs_norm: Mapping | None = None,
     frozen_norm: bool = False,
+    lean_norm: bool = True,
 ) -> TransformedEnv:
     """TorchRL env with StepCounter, InitTracker, DoubleToFloat, RewardSum and (optionally) observation norm.
 
-    Training envs get VecNormV2 (running statistics). ``frozen_norm=True`` gives an ObservationNorm instead,
-    whose loc/scale :func:`copy_obs_stats` sets from a training env: an affine map, several times cheaper
-    per step than VecNormV2, for evaluation envs that must not update statistics anyway.
+    Training envs get VecNormV2 running statistics (as :class:`LeanVecNorm`: the same maths, a fraction of the
+    cost). ``frozen_norm=True`` gives an ObservationNorm instead, whose loc/scale :func:`copy_obs_stats` sets
+    from a training env: an affine map, for evaluation envs that must not update statistics anyway.
+    ``lean_norm=False`` gives torchrl's own VecNormV2 (benchmarks and tests compare the two).
     """
     gym_env = make_gym_env(env_cfg, reward_cfg)
     _, sample_info = gym_env.reset(seed=seed)
@@ -123,7 +126,8 @@ def make_env(
         else:
             if raw_replay(obs_norm):
                 transforms.append(RenameTransform([OBS_KEY], [RAW_OBS_KEY], create_copy=True))
-            transforms.append(VecNormV2(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
+            running = LeanVecNorm if lean_norm else VecNormV2
+            transforms.append(running(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
     env = TransformedEnv(base, Compose(*transforms))
     env.set_seed(seed)
     return env
