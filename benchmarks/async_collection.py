@@ -48,8 +48,11 @@ def plain_config(algo: str, frames: int, warmup: int, async_collection: bool, fa
 
 
 def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
-             fast_losses: bool = False, width: int = 256, lean_norm: bool = True) -> tuple[float, float]:
-    """(steady-state frames/s after the warm-up, seconds until the first batch arrived)."""
+             fast_losses: bool = False, width: int = 256,
+             lean_norm: bool = True) -> tuple[float, float, float]:
+    """(steady-state frames/s after the warm-up, seconds until the first batch arrived, share of the steady state
+    the main process spent in learner updates: the rest is collection in sync mode, waiting and hand-over in
+    async mode)."""
     plain = plain_config(algo, frames, warmup, async_collection, fast_losses, width)
     env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
     train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"], lean_norm=lean_norm)
@@ -68,6 +71,15 @@ def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
             record(episodes)
 
         phase._record_episodes = stamped
+        update, spent = phase.learner.update, []
+
+        def timed(*args, **kwargs) -> dict:
+            t = time.perf_counter()
+            out = update(*args, **kwargs)
+            spent.append((t, time.perf_counter() - t))
+            return out
+
+        phase.learner.update = timed
         t0 = time.perf_counter()
         phase.run(final_eval=False)
         t_end = time.perf_counter()
@@ -76,7 +88,8 @@ def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
     # from the batch that ended the random warm-up to the end: every later batch carries 50 updates
     start = next(i for i, (_, f) in enumerate(stamps) if f >= warmup)
     t_start, f_start = stamps[start]
-    return (frames - f_start) / (t_end - t_start), stamps[0][0] - t0
+    learning = sum(d for t, d in spent if t >= t_start)
+    return (frames - f_start) / (t_end - t_start), stamps[0][0] - t0, learning / (t_end - t_start)
 
 
 def main() -> None:
@@ -95,20 +108,21 @@ def main() -> None:
     modes = {"same process": (False, True), "own process (async)": (True, True)}
     if args.stock_norm:
         modes["same process, torchrl VecNormV2"] = (False, False)
-    runs: dict[str, list[tuple[float, float]]] = {name: [] for name in modes}
+    runs: dict[str, list[tuple[float, float, float]]] = {name: [] for name in modes}
     for _ in range(args.repeats):  # alternating, so drifting load hits all alike
         for name, (async_mode, lean) in modes.items():
             runs[name].append(run_once(args.algo, args.frames, args.warmup, async_mode, args.fast_losses, args.width,
                                        lean))
     fps = {m: statistics.median(r[0] for r in v) for m, v in runs.items()}
     first = {m: statistics.median(r[1] for r in v) for m, v in runs.items()}
+    learning = {m: statistics.median(r[2] for r in v) for m, v in runs.items()}
     losses = "fast losses" if args.fast_losses else "stock losses"
     print(f"\n{args.algo} ({losses}), {args.width} x {args.width}, UTD 1, 50 frames per batch, {args.frames} frames "
           f"({args.warmup} random), 1 learner thread\n")
-    print("| collection | frames/s after warm-up | s to first batch |")
-    print("|---|---|---|")
+    print("| collection | frames/s after warm-up | s to first batch | main process in updates |")
+    print("|---|---|---|---|")
     for name in modes:
-        print(f"| {name} | {fps[name]:.1f} | {first[name]:.2f} |")
+        print(f"| {name} | {fps[name]:.1f} | {first[name]:.2f} | {learning[name]:.0%} |")
     print(f"\nasync / sync frames/s: {fps['own process (async)'] / fps['same process']:.2f}")
     if args.stock_norm:
         print(f"LeanVecNorm / VecNormV2 frames/s, same process: "
