@@ -82,14 +82,14 @@ def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
         phase.learner.update = timed
         t0 = time.perf_counter()
         phase.run(final_eval=False)
-        t_end = time.perf_counter()
     train_env.close()
     eval_env.close()
-    # from the batch that ended the random warm-up to the end: every later batch carries 50 updates
+    # from the batch that ended the random warm-up to the arrival of the last one: every batch in between carries
+    # 50 updates, and the run's end (the final checkpoint, joining the collection process) is not counted
     start = next(i for i, (_, f) in enumerate(stamps) if f >= warmup)
-    t_start, f_start = stamps[start]
-    learning = sum(d for t, d in spent if t >= t_start)
-    return (frames - f_start) / (t_end - t_start), stamps[0][0] - t0, learning / (t_end - t_start)
+    (t_start, f_start), (t_last, f_last) = stamps[start], stamps[-1]
+    learning = sum(d for t, d in spent if t_start <= t < t_last)
+    return (f_last - f_start) / (t_last - t_start), stamps[0][0] - t0, learning / (t_last - t_start)
 
 
 def main() -> None:
