@@ -48,8 +48,8 @@ def test_lean_norm_matches_vecnormv2_bit_for_bit(decay):
             assert torch.equal(getattr(lean, stat).get(OBS_KEY), getattr(stock, stat).get(OBS_KEY)), stat
         assert resets >= 4  # both runs crossed episode ends: resets update the statistics too
         assert int(lean._count.get(OBS_KEY)) == 1 + 160 + resets // 2
-        for ours, theirs in zip(loc_scale(lean, OBS_KEY), lean._get_loc_scale(), strict=True):
-            assert torch.equal(ours, theirs[OBS_KEY])
+        for plain, stock_td in zip(loc_scale(lean, OBS_KEY), lean._get_loc_scale(), strict=True):
+            assert torch.equal(plain, stock_td[OBS_KEY])
     finally:
         lean_env.close()
         stock_env.close()
