@@ -4,7 +4,8 @@
 #   python train.py -m +experiment=algo_selection algo=sac,td3 \
 #       env=spherenav_controlled_static,spherenav_controlled_dynamic seed=1,2,3
 #   python -m nrnh_torchrl.evaluation.algo_selection <multirun dir>
-# The thesis does not state the training budget of these runs; total_frames is ours.
+# The thesis does not state the training budget of these runs; total_frames is ours. 60k and 150k were too few
+# (TD3 seed 1 first reached the goal at 286k frames; README, "Algorithm selection"), so the preset trains 300k.
 defaults:
   - override /env: spherenav_controlled_static
   - override /reward: spherenav_controlled
@@ -14,9 +15,9 @@ algo:
   fast_losses: true
 
 train:
-  total_frames: 60000
+  total_frames: 300000
   init_random_frames: 5000
-  checkpoint_every_frames: 20000
+  checkpoint_every_frames: 50000
 eval:
   episodes: 100
-  every_frames: 20000
+  every_frames: 50000
