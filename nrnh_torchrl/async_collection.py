@@ -4,7 +4,10 @@
 :func:`async_batches`: a spawned worker builds its own training env from a picklable factory, runs a torchrl
 ``Collector`` on a copy of the exploration policy, and sends each batch (with the env's observation
 statistics, which the main process's training env adopts for evaluation and checkpoints) through a queue of
-one. After the loop has finished with a batch, the main process copies the current policy weights and
+one. The first batch travels pickled; the main process then allocates :data:`SLOTS` shared-memory batches of
+its structure and hands them to the worker, which from then on writes each batch into a free slot and sends
+only the slot's index: pickling a 50-frame batch cost the main process about 4 ms, a copy out of shared memory
+0.1 ms. After the loop has finished with a batch, the main process copies the current policy weights and
 buffers into shared memory; the worker picks them up before its next batch. The policy is therefore up to two
 batches stale, the price of overlapping collection with updates; runs are not bit-reproducible in this mode
 (the worker's env RNG is not checkpointed). Sync mode (the default) is unchanged.
@@ -31,6 +34,33 @@ from nrnh_torchrl.envs import obs_normalizer
 
 POLL_S = 2.0  # how often the main process checks that a silent worker is still alive
 JOIN_S = 20.0
+SLOTS = 2  # shared batches: one the main process is reading while the worker fills the other
+
+
+def _put(q: mp.Queue, item: tuple, stop: object) -> bool:
+    """Put ``item`` unless ``stop`` is set first; True when it was put."""
+    while not stop.is_set():
+        try:
+            q.put(item, timeout=POLL_S)
+            return True
+        except queue.Full:
+            continue
+    return False
+
+
+def _get(q: mp.Queue, stop: object) -> object | None:
+    """The next item of ``q``, or None once ``stop`` is set."""
+    while not stop.is_set():
+        try:
+            return q.get(timeout=POLL_S)
+        except queue.Empty:
+            continue
+    return None
+
+
+def _layout(td: TensorDictBase) -> tuple:
+    """What a shared slot must match to take ``td``: batch size and every leaf's key, shape and dtype."""
+    return tuple(td.batch_size), sorted((str(k), tuple(v.shape), v.dtype) for k, v in td.items(True, True))
 
 
 def _worker(
@@ -41,6 +71,8 @@ def _worker(
     settings: Mapping,
     norm_state: dict | None,
     batches: mp.Queue,
+    slot_handover: mp.Queue,
+    free: mp.Queue,
     stop: object,
 ) -> None:
     """Worker body: collect ``settings["total_frames"]`` frames, refreshing the policy from shared memory."""
@@ -59,17 +91,24 @@ def _worker(
         collector = Collector(env, policy, frames_per_batch=settings["frames_per_batch"],
                               total_frames=settings["total_frames"], init_random_frames=settings["init_random_frames"],
                               exploration_type=ExplorationType.RANDOM)
+        slots: list[TensorDictBase] | None = None
+        slot_layout = None
         for batch in collector:
-            stats = norm.state_dict() if norm is not None else None
-            while not stop.is_set():
-                try:
-                    # plain pickle bytes: torch's queue pickler would pass shared-memory handles that die with
-                    # this process, and the last batches can outlive it
-                    batches.put(("batch", pickle.dumps((batch.clone(), stats)), None), timeout=POLL_S)
-                    break
-                except queue.Full:
-                    continue
-            if stop.is_set():
+            stats = pickle.dumps(norm.state_dict()) if norm is not None else None
+            if slots is None or _layout(batch) != slot_layout:
+                # plain pickle bytes: torch's queue pickler would pass shared-memory handles that die with
+                # this process, and the last batches can outlive it
+                sent = _put(batches, ("batch", pickle.dumps(batch.clone()), stats), stop)
+                if sent and slots is None:
+                    slots = _get(slot_handover, stop)
+                    slot_layout = _layout(slots[0]) if slots is not None else None
+            else:
+                index = _get(free, stop)
+                sent = index is not None
+                if sent:
+                    slots[index].update_(batch)
+                    sent = _put(batches, ("slot", index, stats), stop)
+            if not sent:
                 break
             if version.value != seen:
                 with lock, torch.no_grad():
@@ -102,18 +141,20 @@ def async_batches(
     shared_policy = copy.deepcopy(policy).share_memory()
     source, shared = TensorDict.from_module(policy), TensorDict.from_module(shared_policy)
     lock, version, stop = ctx.Lock(), ctx.Value("l", 0), ctx.Event()
-    batches = ctx.Queue(maxsize=1)
+    batches, slot_handover, free = ctx.Queue(maxsize=1), ctx.Queue(), ctx.Queue()
+    slots: list[TensorDictBase] | None = None
     norm = obs_normalizer(train_env)
     settings = {"frames_per_batch": frames_per_batch, "init_random_frames": init_random_frames,
                 "total_frames": int(math.ceil(remaining / frames_per_batch) * frames_per_batch)}
     proc = ctx.Process(target=_worker, args=(env_factory, shared_policy, lock, version, settings,
-                                             norm.state_dict() if norm is not None else None, batches, stop),
+                                             norm.state_dict() if norm is not None else None, batches, slot_handover,
+                                             free, stop),
                        daemon=True)
     proc.start()
     try:
         while True:
             try:
-                kind, payload, _ = batches.get(timeout=POLL_S)
+                kind, payload, stats = batches.get(timeout=POLL_S)
             except queue.Empty:
                 if not proc.is_alive():
                     raise RuntimeError(f"the collection worker exited (code {proc.exitcode}), no result") from None
@@ -122,9 +163,18 @@ def async_batches(
                 return
             if kind == "error":
                 raise RuntimeError(f"the collection worker failed:\n{payload}")
-            batch, stats = pickle.loads(payload)
+            if kind == "slot":
+                batch = slots[payload].clone()
+                free.put(payload)
+            else:
+                batch = pickle.loads(payload)
+                if slots is None:  # the worker's shared batches, owned here so they outlive the worker
+                    slots = [batch.clone().share_memory_() for _ in range(SLOTS)]
+                    slot_handover.put(slots)
+                    for index in range(SLOTS):
+                        free.put(index)
             if norm is not None and stats is not None:
-                norm.load_state_dict(stats)
+                norm.load_state_dict(pickle.loads(stats))
             yield batch
             with lock, torch.no_grad():
                 shared.update_(source)

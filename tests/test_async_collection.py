@@ -40,3 +40,29 @@ def test_weights_reach_the_worker():
     finally:
         batches.close()
         env.close()
+
+
+def test_batches_arrive_whole_and_in_order():
+    """Shared-memory slots are reused: no batch may change after it was yielded, none may be lost or repeated."""
+    env_cfg = OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml"))
+    env_cfg["params"]["max_steps"] = 25
+    factory = partial(make_env, env_cfg, None, 0, {"enabled": True, "decay": 0.99})
+    env = factory()
+    actor = deterministic_actor(env.action_spec, [8])
+    materialize(env.fake_tensordict(), actor)
+    batches = async_batches(factory, env, actor, remaining=200, frames_per_batch=20, init_random_frames=0)
+    try:
+        kept, copies = [], []
+        for batch in batches:
+            kept.append(batch)
+            copies.append(batch.clone())
+        assert len(kept) == 10
+        for batch, copy_ in zip(kept, copies, strict=True):
+            assert (batch == copy_).all()  # a slot reused later did not write through to a yielded batch
+        steps = torch.cat([b["next", "step_count"].reshape(-1) for b in kept])
+        # one frame after another: the step counter rises by one within an episode and restarts at a reset
+        assert all(int(b) == int(a) + 1 or int(b) == 1 for a, b in zip(steps[:-1], steps[1:], strict=True))
+        assert int((steps == 1).sum()) == 8  # 200 frames of 25-step episodes
+    finally:
+        batches.close()
+        env.close()
