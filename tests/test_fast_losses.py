@@ -138,3 +138,17 @@ def test_priority_weights_are_refused(env):
     batch[parts.loss.tensor_keys.priority_weight] = torch.ones(B)
     with pytest.raises(ValueError, match="fast_losses=false"):
         parts.fast_losses(batch, {"loss_qvalue"})
+
+
+def test_safe_tanh_is_torchrls_bit_for_bit():
+    """The fast path's own safe tanh: torchrl's values and gradients, saturated inputs included."""
+    from torchrl.modules.distributions.utils import safetanh_noeps
+
+    from nrnh_torchrl.algorithms.fast_losses import _SafeTanh
+
+    u = (torch.randn(512, 2, generator=torch.Generator().manual_seed(0)) * 10).requires_grad_()
+    grad_out = torch.randn(512, 2, generator=torch.Generator().manual_seed(1))
+    ours, ref = _SafeTanh.apply(u), safetanh_noeps(u)
+    assert (ref.abs() == 1 - torch.finfo(u.dtype).resolution).any()  # the clamp was exercised
+    assert torch.equal(ours, ref)
+    assert torch.equal(torch.autograd.grad(ours, u, grad_out)[0], torch.autograd.grad(ref, u, grad_out)[0])

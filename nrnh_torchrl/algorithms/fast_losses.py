@@ -21,7 +21,6 @@ from tensordict import TensorDictBase
 from torch import Tensor, nn
 from torch.distributions.utils import _standard_normal
 from torchrl.modules import MLP, TanhNormal
-from torchrl.modules.distributions.utils import safetanh_noeps
 from torchrl.objectives import DDPGLoss, LossModule, SACLoss, TD3Loss
 from torchrl.objectives.utils import distance_loss
 from torchrl.objectives.value import TD0Estimator
@@ -40,6 +39,25 @@ def _layers(params: TensorDictBase) -> Layers:
 def _critic(params: TensorDictBase) -> Layers:
     """Layers of a ``ValueOperator(MLP)`` (single or stacked) from its parameter TensorDict."""
     return _layers(params.get("module"))
+
+
+class _SafeTanh(torch.autograd.Function):
+    """tanh clamped one float resolution inside ±1, with the unclamped tanh derivative at the clamped output:
+    torchrl's ``safetanh_noeps``, bit for bit. A ``ctx``-style Function, because torch binds the arguments of
+    the ``setup_context`` style (torchrl's) through ``inspect.signature`` on every call: about 0.1 ms per SAC
+    update of a small network."""
+
+    @staticmethod
+    def forward(ctx: torch.autograd.function.FunctionCtx, u: Tensor) -> Tensor:  # noqa: D102
+        lim = 1.0 - torch.finfo(u.dtype).resolution
+        out = u.tanh().clamp(-lim, lim)
+        ctx.save_for_backward(out)
+        return out
+
+    @staticmethod
+    def backward(ctx: torch.autograd.function.FunctionCtx, grad: Tensor) -> Tensor:  # noqa: D102
+        (out,) = ctx.saved_tensors
+        return grad * (1 - out.pow(2))
 
 
 def _mlp(layers: Layers, x: Tensor) -> Tensor:
@@ -121,7 +139,7 @@ def sac_losses(loss: SACLoss) -> LossFn | None:
             return TanhNormal(loc, scale, **dist_kwargs).rsample_and_log_prob()
         u = loc + _standard_normal(loc.shape, dtype=loc.dtype, device=loc.device) * scale  # Normal.rsample
         log_det = 2.0 * (math.log(2.0) - u - F.softplus(-2.0 * u))  # TanhTransform.log_abs_det_jacobian
-        return safetanh_noeps(u), _normal_log_prob(u, loc, scale).sum(-1) - log_det.sum(-1)
+        return _SafeTanh.apply(u), _normal_log_prob(u, loc, scale).sum(-1) - log_det.sum(-1)
 
     def compute(batch: TensorDictBase, due: Collection[str]) -> dict[str, Tensor]:
         _refuse_priority_weights(loss, batch)
