@@ -1,4 +1,4 @@
-"""The collection process receives the learner's weights: a changed policy shows in later batches."""
+"""The collection process: the learner's weights reach it, and its batches arrive whole and in order."""
 
 from __future__ import annotations
 
@@ -13,13 +13,19 @@ from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize
 from tests.conftest import CONF
 
 
-def test_weights_reach_the_worker():
+def _stage1(max_steps: int) -> tuple:
+    """(env factory, a training env from it, a small deterministic actor for it)."""
     env_cfg = OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml"))
-    env_cfg["params"]["max_steps"] = 40
+    env_cfg["params"]["max_steps"] = max_steps
     factory = partial(make_env, env_cfg, None, 0, {"enabled": True, "decay": 0.99})
     env = factory()
     actor = deterministic_actor(env.action_spec, [8])
     materialize(env.fake_tensordict(), actor)
+    return factory, env, actor
+
+
+def test_weights_reach_the_worker():
+    factory, env, actor = _stage1(max_steps=40)
     norm = obs_normalizer(env)
     before = norm.to_observation_norm().loc.clone()
     batches = async_batches(factory, env, actor, remaining=200, frames_per_batch=20, init_random_frames=0)
@@ -44,12 +50,7 @@ def test_weights_reach_the_worker():
 
 def test_batches_arrive_whole_and_in_order():
     """Shared-memory slots are reused: no batch may change after it was yielded, none may be lost or repeated."""
-    env_cfg = OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml"))
-    env_cfg["params"]["max_steps"] = 25
-    factory = partial(make_env, env_cfg, None, 0, {"enabled": True, "decay": 0.99})
-    env = factory()
-    actor = deterministic_actor(env.action_spec, [8])
-    materialize(env.fake_tensordict(), actor)
+    factory, env, actor = _stage1(max_steps=25)
     batches = async_batches(factory, env, actor, remaining=200, frames_per_batch=20, init_random_frames=0)
     try:
         kept, copies = [], []
