@@ -30,6 +30,9 @@ SHIELD_DISTANCE, SHIELD_SPAN, SHIELD_FLOOR = 0.45, 1.15, 0.20
 # Obstacle sizes are drawn on this grid so pooled bodies can be reused (see ObstaclePool).
 SIZE_RESOLUTION = 0.01
 RENDER_SIZE = 320
+# ``lidar_rate`` feature: each ray's range change per second, clipped here (m/s). A ray sliding off an edge
+# jumps by metres in one step; the clip keeps those jumps from swamping the running observation statistics.
+LIDAR_RATE_CLIP = 5.0
 
 
 class SphereNavEnv(SimEnvMixin, gym.Env):
@@ -104,6 +107,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._position = (0.0, 0.0)
         self._centre = (0.0, 0.0, 0.0)
         self._min_lidar = math.inf
+        self._previous_ranges = np.zeros(cfg.lidar_rays)
         self._camera = None
 
     # ----------------------------------------------------------------- public API
@@ -204,21 +208,29 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
     # ----------------------------------------------------------------- internals
     def _observation_layout(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of the concatenated features; remembers where the lidar and the other features go."""
-        widths = {"lidar": self.config.lidar_rays, "goal_dist": 1}
-        bounds = {"lidar": (0.0, self._lidar.high), "goal_dir": (-1.0, 1.0), "goal_dist": (0.0, np.inf)}
+        rays = self.config.lidar_rays
+        widths = {"lidar": rays, "lidar_rate": rays, "goal_dist": 1}
+        bounds = {
+            "lidar": (0.0, self._lidar.high),
+            "lidar_rate": (-LIDAR_RATE_CLIP, LIDAR_RATE_CLIP),
+            "goal_dir": (-1.0, 1.0),
+            "goal_dist": (0.0, np.inf),
+        }
         low, high, other, at = [], [], [], 0
-        self._lidar_slot = None
+        self._lidar_slot = self._rate_slot = None
         for feature in self.config.observation:
             width = widths.get(feature, 2)
             lo, hi = bounds.get(feature, (-np.inf, np.inf))
             if feature == "lidar":
                 self._lidar_slot = slice(at, at + width)
+            elif feature == "lidar_rate":
+                self._rate_slot = slice(at, at + width)
             else:
                 other += range(at, at + width)
             low += [lo] * width
             high += [hi] * width
             at += width
-        self._other_features = tuple(f for f in self.config.observation if f != "lidar")
+        self._other_features = tuple(f for f in self.config.observation if f not in ("lidar", "lidar_rate"))
         # One slice assignment when the non-lidar features are contiguous (the usual case), else an index.
         contiguous = other == list(range(other[0], other[-1] + 1)) if other else True
         self._other_slots = (
@@ -271,7 +283,21 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         obs = self._obs
         if self._lidar_slot is not None:
             obs[self._lidar_slot] = ranges
+        if self._rate_slot is not None:
+            self._observe_rate(ranges)
         obs[self._other_slots] = [v for feature in self._other_features for v in values[feature]]
+
+    def _observe_rate(self, ranges: np.ndarray) -> None:
+        """Range change per second of each ray since the last step (zero on reset: no previous scan).
+
+        A single scan cannot tell a cylinder coming at the robot from one moving away; the rate can.
+        """
+        rate = self._obs[self._rate_slot]
+        if self._steps == 0:
+            rate[:] = 0.0
+        else:
+            np.clip((ranges - self._previous_ranges) / self._dt, -LIDAR_RATE_CLIP, LIDAR_RATE_CLIP, out=rate)
+        self._previous_ranges = np.array(ranges, dtype=np.float64)
 
     def _collision_code(self) -> int:
         """What the robot touches after the substeps; the plane counts only in legacy mode."""

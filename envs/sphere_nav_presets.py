@@ -11,7 +11,7 @@ from dataclasses import dataclass, fields
 from numbers import Integral, Real
 from typing import Any
 
-OBSERVATION_FEATURES = ("lidar", "goal_rel", "goal_dir", "goal_dist", "velocity", "position")
+OBSERVATION_FEATURES = ("lidar", "lidar_rate", "goal_rel", "goal_dir", "goal_dist", "velocity", "position")
 CURRICULUM_OBSERVATION = ("lidar", "goal_rel", "velocity", "goal_dir", "goal_dist")
 # §3.2.2–3.3.2 order: 24 lidar + goal_rel + position + velocity + goal_dist = 31 dims.
 POSITION_OBSERVATION = ("lidar", "goal_rel", "position", "velocity", "goal_dist")
