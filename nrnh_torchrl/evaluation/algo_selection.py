@@ -17,7 +17,7 @@ import argparse
 import csv
 import json
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -57,16 +57,21 @@ class Run:
     seed: int
 
 
+def finished_runs(root: Path) -> Iterator[tuple[Path, dict]]:
+    """(run folder, its ``summary.json``) of every finished off-policy training run at or below ``root``."""
+    for summary_path in sorted(Path(root).rglob("summary.json")):
+        if "eval" in summary_path.parent.parts[len(Path(root).parts):]:  # a suite's folder, not a run
+            continue
+        summary = json.loads(summary_path.read_text())
+        if summary.get("eval") and "algo" in summary:
+            yield summary_path.parent, summary
+
+
 def find_runs(root: Path) -> list[Run]:
     """Runs below ``root`` with a final ``summary.json``; one run per (env, algo, seed)."""
     runs: dict[tuple[str, str, int], Run] = {}
-    for summary_path in sorted(Path(root).rglob("summary.json")):
-        if summary_path.parent.parent.name == "eval":  # a suite's folder, not a run
-            continue
-        summary = json.loads(summary_path.read_text())
-        if not summary.get("eval") or "algo" not in summary:
-            continue
-        run = Run(summary_path.parent, str(summary["env"]), str(summary["algo"]), int(summary["seed"]))
+    for path, summary in finished_runs(root):
+        run = Run(path, str(summary["env"]), str(summary["algo"]), int(summary["seed"]))
         key = (run.env, run.algo, run.seed)
         if key in runs:
             raise ConfigError(f"two runs of env={run.env} algo={run.algo} seed={run.seed} below {root}: "
@@ -94,7 +99,7 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
         checkpoint = resolve_checkpoint(run.path).path.resolve()  # the run's newest good checkpoint
         for suite in SUITES:
             cfg = evaluate_config(suite, [f"checkpoint={checkpoint}", *overrides])
-            if force or _stale(suite_dir(run, suite) / "results.json", cfg):
+            if force or stale_results(suite_dir(run, suite) / "results.json", cfg):
                 jobs.append((cfg, suite_dir(run, suite)))
     if jobs:
         run_suites(jobs)
@@ -102,7 +107,7 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
             for run in runs for suite in SUITES}
 
 
-def _stale(path: Path, cfg: Mapping) -> bool:
+def stale_results(path: Path, cfg: Mapping) -> bool:
     """Whether ``path`` lacks results of this evaluation (episodes, seed, checkpoint file)."""
     if not path.is_file():
         return True

@@ -12,7 +12,7 @@ from gymnasium.utils.env_checker import check_env
 
 import envs  # noqa: F401  (registers SphereNav-v0)
 from envs import SphereNavEnv
-from envs.sphere_nav import HIT_BOX, HIT_CYLINDER, HIT_GROUND, HIT_WALL
+from envs.sphere_nav import HIT_BOX, HIT_CYLINDER, HIT_GROUND, HIT_WALL, LIDAR_RATE_CLIP
 
 ZERO = np.zeros(2, dtype=np.float32)
 INFO_KEYS = {
@@ -155,6 +155,26 @@ def test_cylinder_collision(make):
     direction = np.subtract(target, (1.0, 1.0))
     _, _, info = run(env, direction / np.abs(direction).max(), 600)
     assert info["hit"] == HIT_CYLINDER
+
+
+def test_lidar_rate_is_the_clipped_range_change_per_second(make):
+    """Zero after reset; then (scan - previous scan) / dt, clipped; a moving cylinder shows up, a still one not."""
+    features = ("lidar", "lidar_rate", "goal_dist")
+    still = make(n_static=0, n_dynamic=1, start=(2.0, 2.0), layout_seed=2, omega_range=(0.0, 0.0), observation=features)
+    moving = make(n_static=0, n_dynamic=1, start=(2.0, 2.0), layout_seed=2, observation=features)
+    assert moving.observation_space.shape == (49,)
+    assert moving.observation_space.high[24:48].tolist() == [LIDAR_RATE_CLIP] * 24
+    for env in (still, moving):
+        obs, _ = env.reset(seed=0)
+        assert not obs[24:48].any()
+        previous, largest = obs[:24].copy(), 0.0
+        for _ in range(40):
+            obs, *_ = env.step(ZERO)
+            expected = np.clip((obs[:24] - previous) / (env.config.substeps / 240), -LIDAR_RATE_CLIP, LIDAR_RATE_CLIP)
+            np.testing.assert_allclose(obs[24:48], expected, atol=2e-3)
+            previous, largest = obs[:24].copy(), max(largest, float(np.abs(obs[24:48]).max()))
+        # the robot rests on the floor either way; only the cylinder's motion moves a range
+        assert largest < 1e-3 if env is still else largest > 0.05
 
 
 def test_success_and_timeout(make):
