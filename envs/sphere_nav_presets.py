@@ -76,7 +76,9 @@ class SphereNavConfig:
     ``dynamic_speed_scale`` scales the obstacles' angular frequency (ω ~ U[omega_range]·scale rad/s); it is
     not a speed in m/s. ``None`` means "derived": goal → (0.8A, 0.8A), start → random, start_high →
     clip(0.15A, 1.5, 6), spawn_height → robot_radius (resting on the floor), lidar_range → max(10, 0.35A),
-    reward → the preset's intended reward variant (the curriculum one without a preset).
+    reward → the preset's intended reward variant (the curriculum one without a preset). ``observation``
+    concatenates features in the order given, from :data:`OBSERVATION_FEATURES`; ``lidar_rate`` (not in the
+    thesis) is each ray's range change per second, clipped (``envs.sphere_nav.LIDAR_RATE_CLIP``).
     """
 
     arena_size: float = 10.0

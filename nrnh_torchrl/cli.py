@@ -3,6 +3,7 @@ and exit 2."""
 
 from __future__ import annotations
 
+import argparse
 import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -30,3 +31,11 @@ def report_or_exit(make: Callable[[], Mapping[str, Path]]) -> int:
         return 2
     print(paths["markdown"].read_text(), flush=True)
     return 0
+
+
+def add_suite_tool_arguments(parser: argparse.ArgumentParser, out_default: str) -> None:
+    """The options every tool that runs evaluate.py suites over training runs shares."""
+    parser.add_argument("--workers", default="auto", help="evaluation processes (auto = cores)")
+    parser.add_argument("--force", action="store_true", help="evaluate again even where results exist")
+    parser.add_argument("--out", type=Path, default=None, help=f"output folder (default: {out_default})")
+    parser.add_argument("overrides", nargs="*", help="further evaluate.py overrides, e.g. env_params={max_steps:600}")

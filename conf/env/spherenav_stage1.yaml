@@ -15,6 +15,7 @@ params:
   goal: null
   max_steps: 1800
   success_radius: 0.55
+  # features, concatenated in this order; also lidar_rate (each ray's range change per second) and position
   observation: [lidar, goal_rel, velocity, goal_dir, goal_dist]
   # lidar: number of rays (the observation grows with it) and range in metres (null: max(10, 0.35 * arena))
   lidar_rays: 24

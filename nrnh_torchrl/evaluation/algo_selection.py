@@ -14,17 +14,16 @@ Suite results go to ``<run>/eval/<suite>/`` and are reused by a later call; the 
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import sys
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from nrnh_torchrl.cli import report_or_exit
+from nrnh_torchrl.cli import add_suite_tool_arguments, report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.metrics import wilson_interval
-from nrnh_torchrl.evaluation.report import fmt, md_table
+from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.stats import mean_or_none
 
 SUITES = ("trained_env", "unseen")
@@ -243,25 +242,14 @@ def algo_selection_report(root: Path, episodes: int | None = None, workers: str 
     runs = find_runs(root)
     results = evaluate_runs(runs, episodes, workers, force, extra)
     out = Path(out_dir) if out_dir is not None else root
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {"markdown": out / "algo_selection.md", "csv": out / "algo_selection.csv"}
-    paths["markdown"].write_text(markdown(root, runs, results))
-    rows = csv_rows(runs, results)
-    with open(paths["csv"], "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    return paths
+    return write_md_csv(out, "algo_selection", markdown(root, runs, results), csv_rows(runs, results))
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("multirun_dir", type=Path)
     parser.add_argument("--episodes", type=int, default=None, help="episodes per configuration (suite default)")
-    parser.add_argument("--workers", default="auto", help="evaluation processes (auto = cores)")
-    parser.add_argument("--force", action="store_true", help="evaluate again even where results exist")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default: the multirun dir)")
-    parser.add_argument("overrides", nargs="*", help="further evaluate.py overrides, e.g. env_params={max_steps:600}")
+    add_suite_tool_arguments(parser, "the multirun dir")
     args = parser.parse_args(argv)
     return report_or_exit(lambda: algo_selection_report(args.multirun_dir, args.episodes, args.workers, args.force,
                                                         args.out, args.overrides))

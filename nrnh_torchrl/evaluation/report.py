@@ -34,6 +34,18 @@ def _signed(x: float | None) -> str:
     return "–" if x is None else f"{x:+.3f}"
 
 
+def write_md_csv(out: Path, stem: str, markdown: str, rows: Sequence[Mapping]) -> dict[str, Path]:
+    """Write ``<stem>.md`` and ``<stem>.csv`` (one row per mapping, its keys as the header) in ``out``."""
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"markdown": out / f"{stem}.md", "csv": out / f"{stem}.csv"}
+    paths["markdown"].write_text(markdown)
+    with open(paths["csv"], "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    return paths
+
+
 def md_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> list[str]:
     """Markdown table lines."""
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]

@@ -14,18 +14,17 @@ and ``retest.csv``; each checkpoint's suite result goes to ``<run>/eval/retest/<
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from nrnh_torchrl.checkpoint import CheckpointManager
-from nrnh_torchrl.cli import report_or_exit
+from nrnh_torchrl.cli import add_suite_tool_arguments, report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.algo_selection import finished_runs, stale_results
 from nrnh_torchrl.evaluation.metrics import wilson_interval
-from nrnh_torchrl.evaluation.report import fmt, md_table
+from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 
 DEFAULT_EPISODES = 200
 
@@ -114,25 +113,14 @@ def retest_report(root: Path, episodes: int = DEFAULT_EPISODES, workers: str | i
     if isinstance(episodes, bool) or not isinstance(episodes, int) or episodes < 1:
         raise ConfigError(f"episodes={episodes!r} is invalid; allowed: an integer >= 1")
     rows = sorted(retest_rows(root, episodes, workers, force, extra), key=lambda r: (r["run"], r["frames"]))
-    out = Path(out_dir) if out_dir is not None else root
-    out.mkdir(parents=True, exist_ok=True)
-    paths = {"markdown": out / "retest.md", "csv": out / "retest.csv"}
-    paths["markdown"].write_text(markdown(root, rows))
-    with open(paths["csv"], "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    return paths
+    return write_md_csv(Path(out_dir) if out_dir is not None else root, "retest", markdown(root, rows), rows)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("root", type=Path, help="a run folder, or a folder with runs below it")
     parser.add_argument("--episodes", type=int, default=DEFAULT_EPISODES, help="fresh episodes per checkpoint")
-    parser.add_argument("--workers", default="auto", help="evaluation processes (auto = cores)")
-    parser.add_argument("--force", action="store_true", help="evaluate again even where results exist")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default: root)")
-    parser.add_argument("overrides", nargs="*", help="further evaluate.py overrides, e.g. env_params={max_steps:600}")
+    add_suite_tool_arguments(parser, "root")
     args = parser.parse_args(argv)
     return report_or_exit(lambda: retest_report(args.root, args.episodes, args.workers, args.force, args.out,
                                                 args.overrides))
