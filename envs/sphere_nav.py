@@ -297,7 +297,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
             rate[:] = 0.0
         else:
             np.clip((ranges - self._previous_ranges) / self._dt, -LIDAR_RATE_CLIP, LIDAR_RATE_CLIP, out=rate)
-        self._previous_ranges = np.array(ranges, dtype=np.float64)
+        self._previous_ranges[:] = ranges
 
     def _collision_code(self) -> int:
         """What the robot touches after the substeps; the plane counts only in legacy mode."""

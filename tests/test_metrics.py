@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from nrnh_torchrl.evaluation.metrics import Episode, summarize, wilson_interval
+from nrnh_torchrl.evaluation.metrics import Episode, pooled_successes, summarize, wilson_interval
 
 
 def test_wilson_known_values():
@@ -33,6 +33,16 @@ def test_wilson_narrows_with_n_and_contains_p():
 def test_wilson_rejects_bad_counts():
     with pytest.raises(ValueError, match="successes"):
         wilson_interval(11, 10)
+
+
+def test_pooled_successes_sums_counts_not_rates():
+    # 0.9 of 200 and 0.5 of 10: pooled 185/210, not the mean of the rates (0.7)
+    rows = [{"success_rate": 0.9, "n": 200, "collision_rate": 0.05},
+            {"success_rate": 0.5, "n": 10, "collision_rate": 0.3}]
+    k, n, lo, hi = pooled_successes(rows)
+    assert (k, n) == (185, 210) and (lo, hi) == wilson_interval(185, 210)
+    assert pooled_successes(rows, "collision_rate")[:2] == (13, 210)
+    assert pooled_successes([]) == (0, 0, 0.0, 1.0)
 
 
 def test_summarize_rates_and_terms():

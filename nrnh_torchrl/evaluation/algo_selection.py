@@ -22,7 +22,7 @@ from pathlib import Path
 
 from nrnh_torchrl.cli import add_suite_tool_arguments, report_or_exit
 from nrnh_torchrl.errors import ConfigError
-from nrnh_torchrl.evaluation.metrics import wilson_interval
+from nrnh_torchrl.evaluation.metrics import pooled_successes
 from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.stats import mean_or_none
 
@@ -127,9 +127,7 @@ def _cell(values: Sequence[float | None], nd: int) -> str:
 
 
 def _pooled_ci(rows: Sequence[Mapping], rate: str = "success_rate") -> str:
-    k = sum(round(r[rate] * r["n"]) for r in rows)
-    n = sum(int(r["n"]) for r in rows)
-    lo, hi = wilson_interval(k, n)
+    k, n, lo, hi = pooled_successes(rows, rate)
     return f"{k}/{n} [{lo:.3f}, {hi:.3f}]"
 
 

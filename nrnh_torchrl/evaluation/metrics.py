@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
 
 Z95 = 1.959963984540054
@@ -24,6 +24,13 @@ def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, floa
     hi = 1.0 if successes == n else min(1.0, centre + half)
     return lo, hi
 
+
+
+def pooled_successes(rows: Sequence[Mapping], rate: str = "success_rate") -> tuple[int, int, float, float]:
+    """Successes and episodes summed over result rows (each with ``rate`` and ``n``), and their Wilson interval."""
+    k = sum(round(r[rate] * r["n"]) for r in rows)
+    n = sum(int(r["n"]) for r in rows)
+    return (k, n, *wilson_interval(k, n))
 
 @dataclass(frozen=True)
 class Episode:

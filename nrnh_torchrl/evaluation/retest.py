@@ -23,7 +23,7 @@ from nrnh_torchrl.checkpoint import CheckpointManager
 from nrnh_torchrl.cli import add_suite_tool_arguments, report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.algo_selection import finished_runs, stale_results
-from nrnh_torchrl.evaluation.metrics import wilson_interval
+from nrnh_torchrl.evaluation.metrics import pooled_successes
 from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 
 DEFAULT_EPISODES = 200
@@ -69,19 +69,14 @@ def retest_rows(root: Path, episodes: int, workers: str | int, force: bool = Fal
                      "n": fresh["n"], "success_rate": fresh["success_rate"], "success_lo": fresh["success_ci"][0],
                      "success_hi": fresh["success_ci"][1], "collision_rate": fresh["collision_rate"],
                      "timeout_rate": fresh["timeout_rate"], "final": frames == int(summary["frames"])})
-    for run in {r["run"] for r in rows}:
-        chosen = select([r for r in rows if r["run"] == run])
-        for r in rows:
-            if r["run"] == run:
-                r["selected"] = r is chosen
+    by_run: dict[str, list[dict]] = {}
+    for r in rows:
+        by_run.setdefault(r["run"], []).append(r)
+    for run_rows in by_run.values():
+        chosen = select(run_rows)
+        for r in run_rows:
+            r["selected"] = r is chosen
     return rows
-
-
-def pooled(rows: Sequence[Mapping]) -> tuple[int, int, float, float]:
-    """Fresh successes and episodes summed over ``rows``, with the Wilson interval of the pooled rate."""
-    k = sum(round(r["success_rate"] * r["n"]) for r in rows)
-    n = sum(int(r["n"]) for r in rows)
-    return (k, n, *wilson_interval(k, n))
 
 
 def markdown(root: Path, rows: Sequence[Mapping]) -> str:
@@ -94,7 +89,7 @@ def markdown(root: Path, rows: Sequence[Mapping]) -> str:
     for label, key in (("selected by the in-training evaluations", "selected"), ("final checkpoints", "final")):
         chosen = [r for r in rows if r[key]]
         if chosen:
-            k, n, lo, hi = pooled(chosen)
+            k, n, lo, hi = pooled_successes(chosen)
             quoted = sum(r["train_success_rate"] for r in chosen) / len(chosen)
             summary.append(f"- {label} ({len(chosen)} runs): fresh {k}/{n} = {k / n:.3f} [{lo:.3f}, {hi:.3f}]; "
                            f"their in-training SR, mean {quoted:.3f}")
