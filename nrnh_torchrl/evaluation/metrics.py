@@ -25,12 +25,12 @@ def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, floa
     return lo, hi
 
 
-
 def pooled_successes(rows: Sequence[Mapping], rate: str = "success_rate") -> tuple[int, int, float, float]:
     """Successes and episodes summed over result rows (each with ``rate`` and ``n``), and their Wilson interval."""
     k = sum(round(r[rate] * r["n"]) for r in rows)
     n = sum(int(r["n"]) for r in rows)
     return (k, n, *wilson_interval(k, n))
+
 
 @dataclass(frozen=True)
 class Episode:
