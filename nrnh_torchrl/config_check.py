@@ -100,6 +100,9 @@ def check_config(cfg: Mapping) -> None:
     hidden = cfg["algo"].get("hidden_sizes")
     if hidden is not None and (not hidden or not all(isinstance(h, int) and h >= 1 for h in hidden)):
         raise ConfigError(f"algo.hidden_sizes={list(hidden)!r} is invalid; expected a non-empty list of ints >= 1")
+    layer_norm = cfg["algo"].get("critic_layer_norm", False)
+    if not isinstance(layer_norm, bool):
+        raise ConfigError(f"algo.critic_layer_norm={layer_norm!r} is invalid; allowed: true, false")
     if cfg.get("reward") is not None and cfg["reward"].get("terms") is not None:
         for name, term in cfg["reward"]["terms"].items():
             if not isinstance(term, Mapping) or not isinstance(term.get("weight"), int | float):

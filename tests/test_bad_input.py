@@ -34,6 +34,8 @@ CONFIG_CASES = [
     ("zero_policy_delay", QUIET + ["algo=td3", "algo.policy_delay=0"], "algo.policy_delay=0 is invalid"),
     ("empty_hidden", QUIET + ["algo.hidden_sizes=[]"], "algo.hidden_sizes=[] is invalid; expected a non-empty list"),
     ("zero_width_hidden", QUIET + ["algo.hidden_sizes=[32,0]"], "algo.hidden_sizes=[32, 0] is invalid"),
+    ("layer_norm_not_bool", QUIET + ["++algo.critic_layer_norm=yes"],
+     "algo.critic_layer_norm='yes' is invalid; allowed: true, false"),
     ("string_utd", QUIET + ["train.utd_ratio=fast"], "train.utd_ratio='fast' is invalid; expected a number > 0.0"),
     ("gpu_device", QUIET + ["device=cuda"], "device='cuda' is invalid; allowed: cpu"),
     ("exact_resume_not_bool", QUIET + ["++train.exact_resume=maybe"], "train.exact_resume='maybe' is invalid"),

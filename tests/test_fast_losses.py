@@ -42,14 +42,25 @@ def _grads(loss_module, value: torch.Tensor) -> list[torch.Tensor]:
     return [torch.zeros_like(p) if g is None else g for p, g in zip(params, grads)]
 
 
+@pytest.mark.parametrize("layer_norm", [False, True], ids=["plain", "critic_layer_norm"])
 @pytest.mark.parametrize("algo", ["sac", "td3", "ddpg"])
-def test_fast_losses_match_torchrl(env, algo):
+def test_fast_losses_match_torchrl(env, algo, layer_norm):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
     cfg["hidden_sizes"] = [32, 32]
     cfg["fast_losses"] = True
+    cfg["critic_layer_norm"] = layer_norm
     parts = build_algorithm(cfg, env)
     assert parts.fast_losses is not None
+    critic = parts.loss.value_network if algo == "ddpg" else parts.loss.qvalue_network
+    norms = [m for m in critic.modules() if isinstance(m, torch.nn.LayerNorm)]
+    assert len(norms) == (2 if layer_norm else 0)  # the critic's two hidden layers
+    assert not any(isinstance(m, torch.nn.LayerNorm) for m in parts.loss.actor_network.modules())
     batch = _batch(env)
+    if layer_norm:  # LayerNorm starts as the identity affine map: move it, so skipping its scale would show
+        torch.manual_seed(5)
+        with torch.no_grad():
+            for p in parts.loss.parameters():
+                p.add_(torch.randn_like(p) * 0.3)
     torch.manual_seed(3)
     ref = parts.loss(batch.clone())
     keys = [k for g in parts.groups.values() for k in g.loss_keys]
@@ -61,6 +72,21 @@ def test_fast_losses_match_torchrl(env, algo):
             torch.testing.assert_close(a, b, msg=key)
     for key in set(fast) - set(keys):  # logged extras (SAC's alpha, entropy)
         torch.testing.assert_close(fast[key], ref[key], msg=key)
+
+
+def test_a_layer_norm_the_fast_path_does_not_know_falls_back_to_torchrl(env):
+    """A LayerNorm with another eps is not computed wrongly: the fast path declines and torchrl's loss is used."""
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "sac.yaml"))
+    cfg["hidden_sizes"] = [32, 32]
+    cfg["fast_losses"] = True
+    cfg["critic_layer_norm"] = True
+    parts = build_algorithm(cfg, env)
+    for m in parts.loss.qvalue_network.modules():
+        if isinstance(m, torch.nn.LayerNorm):
+            m.eps = 1e-3
+    from nrnh_torchrl.algorithms.fast_losses import sac_losses
+
+    assert sac_losses(parts.loss) is None
 
 
 def test_td3_critic_only_update_draws_the_same_noise(env):

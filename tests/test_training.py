@@ -107,3 +107,23 @@ def test_async_collection_trains_a_tiny_run(tiny, tmp_path):
     assert summary["frames"] == 300 and summary["updates"] == 250
     assert summary["eval"]["n"] == 2
     assert CheckpointManager(tmp_path).list(), "no checkpoint written"
+
+
+def test_critic_layer_norm_trains_and_its_checkpoint_restores(tiny, tmp_path):
+    """algo.critic_layer_norm=true: the fast SAC path trains, and evaluation rebuilds the normed critic from the
+    checkpoint's own config (a plain critic would not load its LayerNorm weights)."""
+    import torch
+
+    from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint, restore_agent
+
+    cfg = compose_cfg(tiny + ["algo=sac", "algo.critic_layer_norm=true", "algo.fast_losses=true"])
+    run(cfg, run_dir=tmp_path)
+    ckpt = resolve_checkpoint(tmp_path)
+    agent = restore_agent(ckpt, ckpt.config["env"], seed=0)
+    try:
+        norms = [m for m in agent.parts.loss.qvalue_network.modules() if isinstance(m, torch.nn.LayerNorm)]
+        assert len(norms) == 2
+        trained_scale = agent.parts.loss.qvalue_network_params.get(("module", "1", "weight"))
+        assert not torch.equal(trained_scale, torch.ones_like(trained_scale))  # learnt, and loaded: not the init
+    finally:
+        agent.env.close()

@@ -17,6 +17,8 @@ noise_clip: 0.5
 exploration_sigma: 0.1
 loss_function: l2
 num_qvalue_nets: 2
+# true: a LayerNorm between each hidden layer of the critic(s) and its ReLU (not in the thesis or the paper)
+critic_layer_norm: false
 # true: SAC/TD3/DDPG losses computed on plain tensors (nrnh_torchrl/algorithms/fast_losses.py; the same maths,
 # checked against torchrl's loss in tests, about 1.5x the updates/s); false: torchrl's stock loss module
 fast_losses: false

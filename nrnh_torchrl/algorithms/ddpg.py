@@ -17,7 +17,7 @@ from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize, q
 @ALGORITHMS.register("ddpg")
 def build_ddpg(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
     actor = deterministic_actor(env.action_spec, cfg["hidden_sizes"])
-    critic = q_critic(cfg["hidden_sizes"])
+    critic = q_critic(cfg["hidden_sizes"], bool(cfg.get("critic_layer_norm", False)))
     materialize(env.fake_tensordict(), actor, critic)
     loss = DDPGLoss(actor, critic, loss_function=cfg.get("loss_function", "l2"), delay_actor=True, delay_value=True)
     loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))

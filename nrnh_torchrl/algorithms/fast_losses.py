@@ -25,20 +25,35 @@ from torchrl.objectives import DDPGLoss, LossModule, SACLoss, TD3Loss
 from torchrl.objectives.utils import distance_loss
 from torchrl.objectives.value import TD0Estimator
 
-Layers = list[tuple[Tensor, Tensor]]
+# one Linear of an MLP: weight, bias, and the (weight, bias) of the LayerNorm after it, or None
+Layer = tuple[Tensor, Tensor, tuple[Tensor, Tensor] | None]
+Layers = list[Layer]
 # (batch, names of the loss entries that are due) -> loss entries
 LossFn = Callable[[TensorDictBase, Collection[str]], dict[str, Tensor]]
+LAYER_NORM_EPS = 1e-5  # nn.LayerNorm's default, the one the builders use; other eps values are refused
 
 
-def _layers(params: TensorDictBase) -> Layers:
-    """(weight, bias) of each Linear of a torchrl ``MLP``, read from its parameter TensorDict, in order."""
-    keys = sorted((k for k in params.keys() if "weight" in params.get(k).keys()), key=int)
-    return [(params.get(k).get("weight"), params.get(k).get("bias")) for k in keys]
+def _layers(params: TensorDictBase, mlp: nn.Module) -> Layers:
+    """Each Linear of a torchrl ``MLP`` (and the LayerNorm after it, if any), read from its parameter TensorDict.
+
+    The module gives the structure: a LayerNorm's parameters are also called weight and bias.
+    """
+    kids = list(mlp)
+    layers: Layers = []
+    for i, kid in enumerate(kids):
+        if isinstance(kid, nn.Linear):
+            linear = params.get(str(i))
+            norm = None
+            if i + 1 < len(kids) and isinstance(kids[i + 1], nn.LayerNorm):
+                norm_params = params.get(str(i + 1))
+                norm = (norm_params.get("weight"), norm_params.get("bias"))
+            layers.append((linear.get("weight"), linear.get("bias"), norm))
+    return layers
 
 
-def _critic(params: TensorDictBase) -> Layers:
+def _critic(params: TensorDictBase, network: nn.Module) -> Layers:
     """Layers of a ``ValueOperator(MLP)`` (single or stacked) from its parameter TensorDict."""
-    return _layers(params.get("module"))
+    return _layers(params.get("module"), network.module)
 
 
 class _SafeTanh(torch.autograd.Function):
@@ -61,32 +76,58 @@ class _SafeTanh(torch.autograd.Function):
 
 
 def _mlp(layers: Layers, x: Tensor) -> Tensor:
-    """ReLU MLP (no activation after the last layer), as :func:`nrnh_torchrl.models.actor_critic.relu_mlp`."""
+    """ReLU MLP (no activation after the last layer), as :func:`nrnh_torchrl.models.actor_critic.relu_mlp`;
+    a hidden layer with a LayerNorm normalises before its ReLU, as torchrl's MLP orders them."""
     last = len(layers) - 1
-    for i, (w, b) in enumerate(layers):
+    for i, (w, b, norm) in enumerate(layers):
         x = F.linear(x, w, b)
         if i < last:
+            if norm is not None:
+                x = F.layer_norm(x, (x.shape[-1],), norm[0], norm[1], LAYER_NORM_EPS)
             x = torch.relu(x)
     return x
+
+
+def _net(layers: Layers, i: int) -> Layers:
+    """Net ``i`` of stacked layers (tensors, or the tuples ``unbind`` made of them)."""
+    return [(w[i], b[i], None if n is None else (n[0][i], n[1][i])) for w, b, n in layers]
+
+
+def _unbind(layers: Layers) -> list[tuple]:
+    """Every stacked tensor split into per-net views by one ``unbind`` each (one stack op in backward)."""
+    return [(w.unbind(0), b.unbind(0), None if n is None else (n[0].unbind(0), n[1].unbind(0))) for w, b, n in layers]
 
 
 def _mlp_stack(layers: Layers, x: Tensor) -> Tensor:
     """N stacked ReLU MLPs (weights [N, out, in]) on a shared input [B, in] -> [N, B, out].
 
-    Each net runs on ``unbind`` views of the stacked parameters (one stack op in backward). One ``baddbmm`` per
-    layer was no faster with 1 thread and slower with 2 threads on a busy machine (issue 7 measurements).
+    Each net runs on ``unbind`` views of the stacked parameters. One ``baddbmm`` per layer was no faster with
+    1 thread and slower with 2 threads on a busy machine (issue 7 measurements).
     """
-    per_layer = [(w.unbind(0), b.unbind(0)) for w, b in layers]
-    nets = len(per_layer[0][0])
-    return torch.stack([_mlp([(w[i], b[i]) for w, b in per_layer], x) for i in range(nets)])
+    per_net = _unbind(layers)
+    return torch.stack([_mlp(_net(per_net, i), x) for i in range(len(layers[0][0]))])
 
 
 def _is_relu_mlp(module: nn.Module) -> bool:
-    """True for the torchrl MLPs our builders make: Linear/ReLU alternating, Linear last."""
+    """True for the torchrl MLPs our builders make: Linear, [LayerNorm,] ReLU repeated, Linear last."""
     if not isinstance(module, MLP):
         return False
-    kinds = [type(m) for m in module]
-    return kinds == [nn.Linear if i % 2 == 0 else nn.ReLU for i in range(len(kinds))] and len(kinds) % 2 == 1
+    kids = list(module)
+    i = 0
+    while i < len(kids) - 1:
+        if not isinstance(kids[i], nn.Linear):
+            return False
+        i += 1
+        if isinstance(kids[i], nn.LayerNorm):
+            norm = kids[i]
+            if not norm.elementwise_affine or norm.bias is None or norm.eps != LAYER_NORM_EPS \
+                    or len(norm.normalized_shape) != 1:
+                return False
+            i += 1
+        if i >= len(kids) or type(kids[i]) is not nn.ReLU:
+            return False
+        i += 1
+    return i == len(kids) - 1 and isinstance(kids[-1], nn.Linear)
 
 
 def _td0_target(batch: TensorDictBase, next_value: Tensor, gamma: Tensor) -> Tensor:
@@ -102,7 +143,7 @@ def _normal_log_prob(u: Tensor, loc: Tensor, scale: Tensor) -> Tensor:
 
 
 def _detached(layers: Layers) -> Layers:
-    return [(w.detach(), b.detach()) for w, b in layers]
+    return [(w.detach(), b.detach(), None if n is None else (n[0].detach(), n[1].detach())) for w, b, n in layers]
 
 
 def _check_plain(loss: LossModule) -> bool:
@@ -123,14 +164,18 @@ def sac_losses(loss: SACLoss) -> LossFn | None:
     net = actor_td.module
     if loss._version != 2 or not _check_plain(loss) or loss.skip_done_states or not _is_relu_mlp(net[0]):
         return None
+    if not _is_relu_mlp(loss.qvalue_network.module):
+        return None
     if actor_td.in_keys != ["observation"] or loss.qvalue_network.in_keys != ["observation", "action"]:
         return None
     extractor = net[1]
     dist_kwargs = dict(loss.actor_network.module[1].distribution_kwargs)
     low, high = dist_kwargs.get("low", -1.0), dist_kwargs.get("high", 1.0)
     trivial = bool((torch.as_tensor(low) == -1).all() and (torch.as_tensor(high) == 1).all())
-    actor_layers = _layers(loss.actor_network_params.get(("module", "0", "module", "0")))
-    q_layers, q_target = _critic(loss.qvalue_network_params), _critic(loss.target_qvalue_network_params)
+    actor_layers = _layers(loss.actor_network_params.get(("module", "0", "module", "0")), net[0])
+    critic = loss.qvalue_network
+    q_layers = _critic(loss.qvalue_network_params, critic)
+    q_target = _critic(loss.target_qvalue_network_params, critic)
 
     def policy(obs: Tensor) -> tuple[Tensor, Tensor]:
         """A reparameterised TanhNormal draw and its log-probability (TanhNormal.rsample_and_log_prob's maths)."""
@@ -192,11 +237,14 @@ def _deterministic_nets(loss: LossModule, critic: str) -> tuple | None:
     network = getattr(loss, f"{critic}_network")
     if act is None or not _check_plain(loss) or network.in_keys != ["observation", "action"]:
         return None
+    if not _is_relu_mlp(network.module):
+        return None
     prefix = ("module", "0", "module")
-    actor = _layers(loss.actor_network_params.get(prefix))
-    actor_target = _layers(loss.target_actor_network_params.get(prefix))
-    q = _critic(getattr(loss, f"{critic}_network_params"))
-    q_target = _critic(getattr(loss, f"target_{critic}_network_params"))
+    mlp = loss.actor_network.module[0].module
+    actor = _layers(loss.actor_network_params.get(prefix), mlp)
+    actor_target = _layers(loss.target_actor_network_params.get(prefix), mlp)
+    q = _critic(getattr(loss, f"{critic}_network_params"), network)
+    q_target = _critic(getattr(loss, f"target_{critic}_network_params"), network)
     return act, actor, actor_target, q, q_target
 
 
@@ -213,7 +261,7 @@ def td3_losses(loss: TD3Loss) -> LossFn | None:
         out: dict[str, Tensor] = {}
         if "loss_actor" in due:  # torchrl computes the actor loss first; it draws nothing
             a = act(actor_layers, obs)
-            q0 = [(w[0].detach(), b[0].detach()) for w, b in q_layers]
+            q0 = _detached(_net(q_layers, 0))
             out["loss_actor"] = -_mlp(q0, torch.cat([obs, a], -1)).squeeze(-1).mean()
         noise = (torch.randn_like(action) * loss.policy_noise).clamp(-loss.noise_clip, loss.noise_clip)
         with torch.no_grad():

@@ -16,7 +16,7 @@ from nrnh_torchrl.models.actor_critic import materialize, q_critic, tanh_gaussia
 @ALGORITHMS.register("sac")
 def build_sac(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
     actor = tanh_gaussian_actor(env.action_spec, cfg["hidden_sizes"])
-    critic = q_critic(cfg["hidden_sizes"])
+    critic = q_critic(cfg["hidden_sizes"], bool(cfg.get("critic_layer_norm", False)))
     materialize(env.fake_tensordict(), actor, critic)
     target_entropy = cfg.get("target_entropy", "auto")
     loss = SACLoss(

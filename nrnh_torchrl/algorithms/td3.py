@@ -17,7 +17,7 @@ from nrnh_torchrl.models.actor_critic import deterministic_actor, materialize, q
 @ALGORITHMS.register("td3")
 def build_td3(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
     actor = deterministic_actor(env.action_spec, cfg["hidden_sizes"])
-    critic = q_critic(cfg["hidden_sizes"])
+    critic = q_critic(cfg["hidden_sizes"], bool(cfg.get("critic_layer_norm", False)))
     materialize(env.fake_tensordict(), actor, critic)
     loss = TD3Loss(
         actor,

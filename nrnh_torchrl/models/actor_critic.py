@@ -17,9 +17,15 @@ OBS = "observation"
 ACTION = "action"
 
 
-def relu_mlp(out_features: int, hidden_sizes: Sequence[int]) -> MLP:
-    """A lazily-sized ReLU MLP; several inputs are concatenated along the last dim."""
-    return MLP(out_features=out_features, num_cells=list(hidden_sizes), activation_class=nn.ReLU)
+def relu_mlp(out_features: int, hidden_sizes: Sequence[int], layer_norm: bool = False) -> MLP:
+    """A lazily-sized ReLU MLP; several inputs are concatenated along the last dim.
+
+    ``layer_norm`` puts a LayerNorm between each hidden Linear and its ReLU (not in the thesis: an option for the
+    critic, which keeps Q-values in range when several updates are made per frame).
+    """
+    norm = dict(norm_class=nn.LayerNorm, norm_kwargs=[{"normalized_shape": h} for h in hidden_sizes]) \
+        if layer_norm else {}
+    return MLP(out_features=out_features, num_cells=list(hidden_sizes), activation_class=nn.ReLU, **norm)
 
 
 def deterministic_actor(action_spec: TensorSpec, hidden_sizes: Sequence[int]) -> TensorDictSequential:
@@ -58,9 +64,9 @@ def tanh_gaussian_mode(actor: ProbabilisticActor, action_spec: TensorSpec) -> Te
     )
 
 
-def q_critic(hidden_sizes: Sequence[int]) -> ValueOperator:
-    """Q(s, a) from the concatenated observation and action."""
-    return ValueOperator(relu_mlp(1, hidden_sizes), in_keys=[OBS, ACTION])
+def q_critic(hidden_sizes: Sequence[int], layer_norm: bool = False) -> ValueOperator:
+    """Q(s, a) from the concatenated observation and action (``algo.critic_layer_norm``: see :func:`relu_mlp`)."""
+    return ValueOperator(relu_mlp(1, hidden_sizes, layer_norm), in_keys=[OBS, ACTION])
 
 
 def materialize(example_td: object, *modules: nn.Module) -> None:
