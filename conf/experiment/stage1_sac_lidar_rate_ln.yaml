@@ -1,0 +1,8 @@
+# @package _global_
+# stage1_sac_lidar_rate with a LayerNorm before each hidden ReLU of the two critics (algo.critic_layer_norm; in
+# neither the thesis nor the published code): keeps the Q-targets in range at two updates per frame.
+defaults:
+  - stage1_sac_lidar_rate
+
+algo:
+  critic_layer_norm: true
