@@ -162,9 +162,9 @@ def sac_losses(loss: SACLoss) -> LossFn | None:
     """Fast SAC v2 (no value net) losses; ``None`` when the loss is configured beyond what this covers."""
     actor_td = loss.actor_network.module[0]
     net = actor_td.module
-    if loss._version != 2 or not _check_plain(loss) or loss.skip_done_states or not _is_relu_mlp(net[0]):
+    if loss._version != 2 or not _check_plain(loss) or loss.skip_done_states:
         return None
-    if not _is_relu_mlp(loss.qvalue_network.module):
+    if not _is_relu_mlp(net[0]) or not _is_relu_mlp(loss.qvalue_network.module):
         return None
     if actor_td.in_keys != ["observation"] or loss.qvalue_network.in_keys != ["observation", "action"]:
         return None

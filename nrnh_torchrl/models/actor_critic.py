@@ -20,8 +20,8 @@ ACTION = "action"
 def relu_mlp(out_features: int, hidden_sizes: Sequence[int], layer_norm: bool = False) -> MLP:
     """A lazily-sized ReLU MLP; several inputs are concatenated along the last dim.
 
-    ``layer_norm`` puts a LayerNorm between each hidden Linear and its ReLU (not in the thesis: an option for the
-    critic, which keeps Q-values in range when several updates are made per frame).
+    ``layer_norm`` puts a LayerNorm between each hidden Linear and its ReLU (in neither work: an option for the
+    critic, where it is commonly used to keep Q-values bounded at several updates per frame).
     """
     norm = dict(norm_class=nn.LayerNorm, norm_kwargs=[{"normalized_shape": h} for h in hidden_sizes]) \
         if layer_norm else {}
