@@ -37,6 +37,7 @@ from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
 from nrnh_torchrl.learner import Learner
+from nrnh_torchrl.n_step import NStepReturns
 from nrnh_torchrl.rng import rng_state, set_rng_state
 from nrnh_torchrl.run_logger import MetricLogger
 from nrnh_torchrl.running_norm import loc_scale
@@ -189,6 +190,19 @@ class OffPolicyPhase:
         self.raw_replay = raw_replay(cfg.get("obs_norm")) and RAW_OBS_KEY in train_env.observation_spec.keys()
         self._update_credit = 0.0
         self.checkpoints_written: list[str] = []
+        self.n_step = self._n_step_returns(algo, parts)
+
+    @staticmethod
+    def _n_step_returns(algo: Mapping, parts: AlgorithmParts) -> NStepReturns | None:
+        n = algo.get("n_step", 1)
+        if not isinstance(n, int) or isinstance(n, bool) or n < 1:
+            raise ConfigError(f"algo.n_step={n!r} is invalid; expected an integer >= 1")
+        if n == 1:
+            return None
+        if not parts.n_step_targets:
+            raise ConfigError(f"algo.n_step={n} needs a loss whose TD target reads steps_to_next_obs; "
+                              f"algo={algo.get('name')!r} has none (allowed: sac, td3, ddpg; or algo.n_step=1)")
+        return NStepReturns(n, float(algo["gamma"]))
 
     # ---------------------------------------------------------------- state
     def state_dict(self) -> dict:
@@ -208,6 +222,8 @@ class OffPolicyPhase:
         }
         if self.cfg["train"]["save_replay_buffer"]:
             state["replay"] = compact_replay_state(self.replay)
+            # frames whose n-step window is still open: a resumed run starts a new episode, so it stores them cut
+            state["n_step_pending"] = None if self.n_step is None else self.n_step.pending
         return state
 
     def load_state_dict(self, state: dict) -> None:
@@ -222,6 +238,9 @@ class OffPolicyPhase:
             module.load_state_dict(state["extra_modules"][key])
         if state.get("replay") is not None:
             self.replay.load_state_dict(expand_replay_state(state["replay"], self.replay.storage.max_size))
+            if state.get("n_step_pending") is not None and self.n_step is not None:
+                self.n_step.hold(state["n_step_pending"])
+                self._flush_n_step()
         if state.get("env_rng") is not None:
             self._env_rng().bit_generator.state = state["env_rng"]
         set_rng_state(state["rng"])
@@ -290,7 +309,17 @@ class OffPolicyPhase:
             return
         if self.raw_replay:  # store the raw observations under the usual keys
             flat = flat.set(OBS_KEY, flat[RAW_OBS_KEY]).set(("next", OBS_KEY), flat["next", RAW_OBS_KEY])
-        self.replay.extend(flat.select(*REPLAY_KEYS, *self.parts.extra_replay_keys))
+        flat = flat.select(*REPLAY_KEYS, *self.parts.extra_replay_keys)
+        if self.n_step is not None:
+            flat = self.n_step(flat)
+        if flat.numel():
+            self.replay.extend(flat)
+
+    def _flush_n_step(self) -> None:
+        """Store the frames whose n-step window is open, cut where the stream stops (the env restarts)."""
+        rows = None if self.n_step is None else self.n_step.flush()
+        if rows is not None and rows.numel():
+            self.replay.extend(rows)
 
     def run(self, final_eval: bool = True) -> dict:
         """Train to ``train.total_frames`` (or until ``stop_fn``), then evaluate on ``eval.final_episodes``."""
@@ -394,4 +423,5 @@ class OffPolicyPhase:
                 collector.shutdown(close_env=not restart)  # the next segment steps the same env
             else:
                 batches.close()  # stops and joins the collection process
+        self._flush_n_step()  # this stream of frames has ended
         return restart

@@ -43,6 +43,8 @@ class AlgorithmParts:
     # (batch, due loss keys) -> loss entries: the same maths as ``loss`` on plain tensors, computing only the
     # entries whose group steps this update (algorithms/fast_losses.py); None = call ``loss`` itself
     fast_losses: Callable[[TensorDictBase, Collection[str]], dict[str, torch.Tensor]] | None = None
+    # True when the TD target discounts by γ^steps_to_next_obs, so ``algo.n_step`` > 1 may fill the replay
+    n_step_targets: bool = False
 
 
 def adam(params: object, lr: float) -> torch.optim.Adam:

@@ -47,4 +47,5 @@ def deterministic_policy_parts(
         target_updater=FastSoftUpdate(loss, tau=float(cfg["tau"])),
         target_every=delay,
         fast_losses=fast_losses if cfg.get("fast_losses", False) else None,
+        n_step_targets=True,  # torchrl's TD(0) estimator and the fast losses discount by γ^steps_to_next_obs
     )

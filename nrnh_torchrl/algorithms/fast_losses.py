@@ -25,6 +25,8 @@ from torchrl.objectives import DDPGLoss, LossModule, SACLoss, TD3Loss
 from torchrl.objectives.utils import distance_loss
 from torchrl.objectives.value import TD0Estimator
 
+from nrnh_torchrl.n_step import STEPS_KEY
+
 # one Linear of an MLP: weight, bias, and the (weight, bias) of the LayerNorm after it, or None
 Layer = tuple[Tensor, Tensor, tuple[Tensor, Tensor] | None]
 Layers = list[Layer]
@@ -131,10 +133,15 @@ def _is_relu_mlp(module: nn.Module) -> bool:
 
 
 def _td0_target(batch: TensorDictBase, next_value: Tensor, gamma: Tensor) -> Tensor:
-    """r + γ (1 − terminated) V(s'), as torchrl's TD(0) estimator (which bootstraps through truncation)."""
+    """r + γ^k (1 − terminated) V(s'), as torchrl's TD(0) estimator (which bootstraps through truncation);
+    k = ``steps_to_next_obs`` for n-step transitions (``algo.n_step``), else 1."""
     nxt = batch.get("next")
     not_terminated = (~nxt.get("terminated")).int()
-    return (nxt.get("reward") + gamma * not_terminated * next_value).squeeze(-1)
+    reward = nxt.get("reward")
+    steps = batch.get(STEPS_KEY, None)
+    if steps is not None:
+        gamma = gamma ** steps.view_as(reward)
+    return (reward + gamma * not_terminated * next_value).squeeze(-1)
 
 
 def _normal_log_prob(u: Tensor, loc: Tensor, scale: Tensor) -> Tensor:

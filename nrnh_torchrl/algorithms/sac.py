@@ -42,6 +42,7 @@ def build_sac(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
         groups=groups,
         target_updater=FastSoftUpdate(loss, tau=float(cfg["tau"])),
         fast_losses=sac_losses(loss) if cfg.get("fast_losses", False) else None,
+        n_step_targets=True,  # torchrl's TD(0) estimator and the fast losses discount by γ^steps_to_next_obs
     )
 
 
