@@ -173,3 +173,12 @@ def test_a_run_stores_n_step_transitions_and_resumes_exactly(tiny, tmp_path):
     resumed = run(compose_cfg([f"resume={tmp_path / 'cut'}"]))
     keys = ("frames", "episodes", "updates", "eval", "eval_history")
     assert {k: resumed[k] for k in keys} == {k: full[k] for k in keys}
+
+
+def test_the_replay_sampler_hands_the_steps_to_the_loss():
+    from nrnh_torchrl.offpolicy import make_replay, uniform_sampler
+
+    replay = make_replay({"buffer_size": 100, "batch_size": 16})
+    replay.extend(NStepReturns(3, GAMMA)(_stream(60, seed=1)))
+    batch = uniform_sampler(replay)()
+    assert batch[STEPS_KEY].shape == (16, 1) and set(batch[STEPS_KEY].unique().tolist()) <= {1.0, 2.0, 3.0}
