@@ -7,18 +7,9 @@ import torch
 from omegaconf import OmegaConf
 
 from nrnh_torchrl.algorithms import build_algorithm
-from nrnh_torchrl.envs import make_env
 from tests.conftest import CONF
 
 B = 64
-
-
-@pytest.fixture(scope="module")
-def env():
-    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml"))
-    env = make_env(cfg, None, 0, None)
-    yield env
-    env.close()
 
 
 def _batch(env, terminated_every: int = 5):
@@ -44,18 +35,18 @@ def _grads(loss_module, value: torch.Tensor) -> list[torch.Tensor]:
 
 @pytest.mark.parametrize("layer_norm", [False, True], ids=["plain", "critic_layer_norm"])
 @pytest.mark.parametrize("algo", ["sac", "td3", "ddpg"])
-def test_fast_losses_match_torchrl(env, algo, layer_norm):
+def test_fast_losses_match_torchrl(stage1_env, algo, layer_norm):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
     cfg["hidden_sizes"] = [32, 32]
     cfg["fast_losses"] = True
     cfg["critic_layer_norm"] = layer_norm
-    parts = build_algorithm(cfg, env)
+    parts = build_algorithm(cfg, stage1_env)
     assert parts.fast_losses is not None
     critic = parts.loss.value_network if algo == "ddpg" else parts.loss.qvalue_network
     norms = [m for m in critic.modules() if isinstance(m, torch.nn.LayerNorm)]
     assert len(norms) == (2 if layer_norm else 0)  # the critic's two hidden layers
     assert not any(isinstance(m, torch.nn.LayerNorm) for m in parts.loss.actor_network.modules())
-    batch = _batch(env)
+    batch = _batch(stage1_env)
     if layer_norm:  # LayerNorm starts as the identity affine map: move it, so skipping its scale would show
         torch.manual_seed(5)
         with torch.no_grad():
@@ -74,13 +65,13 @@ def test_fast_losses_match_torchrl(env, algo, layer_norm):
         torch.testing.assert_close(fast[key], ref[key], msg=key)
 
 
-def test_a_layer_norm_the_fast_path_does_not_know_falls_back_to_torchrl(env):
+def test_a_layer_norm_the_fast_path_does_not_know_falls_back_to_torchrl(stage1_env):
     """A LayerNorm with another eps is not computed wrongly: the fast path declines and torchrl's loss is used."""
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "sac.yaml"))
     cfg["hidden_sizes"] = [32, 32]
     cfg["fast_losses"] = True
     cfg["critic_layer_norm"] = True
-    parts = build_algorithm(cfg, env)
+    parts = build_algorithm(cfg, stage1_env)
     for m in parts.loss.qvalue_network.modules():
         if isinstance(m, torch.nn.LayerNorm):
             m.eps = 1e-3
@@ -89,12 +80,12 @@ def test_a_layer_norm_the_fast_path_does_not_know_falls_back_to_torchrl(env):
     assert sac_losses(parts.loss) is None
 
 
-def test_td3_critic_only_update_draws_the_same_noise(env):
+def test_td3_critic_only_update_draws_the_same_noise(stage1_env):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
     cfg["hidden_sizes"] = [32, 32]
     cfg["fast_losses"] = True
-    parts = build_algorithm(cfg, env)
-    batch = _batch(env)
+    parts = build_algorithm(cfg, stage1_env)
+    batch = _batch(stage1_env)
     torch.manual_seed(4)
     ref = parts.loss(batch.clone())
     torch.manual_seed(4)
@@ -103,15 +94,15 @@ def test_td3_critic_only_update_draws_the_same_noise(env):
     torch.testing.assert_close(fast["loss_qvalue"], ref["loss_qvalue"])
 
 
-def test_fast_path_off_by_config(env):
+def test_fast_path_off_by_config(stage1_env):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "sac.yaml"))
     cfg["hidden_sizes"] = [32, 32]
     cfg["fast_losses"] = True
     cfg["fast_losses"] = False
-    assert build_algorithm(cfg, env).fast_losses is None
+    assert build_algorithm(cfg, stage1_env).fast_losses is None
 
 
-def test_fast_soft_update_matches_torchrl(env):
+def test_fast_soft_update_matches_torchrl(stage1_env):
     from torchrl.objectives import SoftUpdate
 
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
@@ -120,7 +111,7 @@ def test_fast_soft_update_matches_torchrl(env):
     losses = []
     for fast in (True, False):
         torch.manual_seed(0)
-        parts = build_algorithm(cfg, env)
+        parts = build_algorithm(cfg, stage1_env)
         updater = parts.target_updater if fast else SoftUpdate(parts.loss, tau=float(cfg["tau"]))
         torch.manual_seed(1)
         with torch.no_grad():
@@ -136,17 +127,17 @@ def test_fast_soft_update_matches_torchrl(env):
 
 
 @pytest.mark.parametrize("algo", ["sac", "td3"])
-def test_fast_losses_follow_a_loaded_checkpoint(env, algo):
+def test_fast_losses_follow_a_loaded_checkpoint(stage1_env, algo):
     """The cached parameter lists are the loss module's own tensors, which load_state_dict fills in place."""
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
     cfg["hidden_sizes"] = [32, 32]
     cfg["fast_losses"] = True
     torch.manual_seed(0)
-    parts = build_algorithm(cfg, env)
+    parts = build_algorithm(cfg, stage1_env)
     torch.manual_seed(1)
-    other = build_algorithm(cfg, env)
+    other = build_algorithm(cfg, stage1_env)
     parts.loss.load_state_dict(other.loss.state_dict())
-    batch = _batch(env)
+    batch = _batch(stage1_env)
     keys = {k for g in parts.groups.values() for k in g.loss_keys}
     for key in keys:
         torch.manual_seed(2)
@@ -155,12 +146,12 @@ def test_fast_losses_follow_a_loaded_checkpoint(env, algo):
         torch.testing.assert_close(ours, other.loss(batch.clone())[key], msg=key)
 
 
-def test_priority_weights_are_refused(env):
+def test_priority_weights_are_refused(stage1_env):
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "td3.yaml"))
     cfg["hidden_sizes"] = [32, 32]
     cfg["fast_losses"] = True
-    parts = build_algorithm(cfg, env)
-    batch = _batch(env)
+    parts = build_algorithm(cfg, stage1_env)
+    batch = _batch(stage1_env)
     batch[parts.loss.tensor_keys.priority_weight] = torch.ones(B)
     with pytest.raises(ValueError, match="fast_losses=false"):
         parts.fast_losses(batch, {"loss_qvalue"})

@@ -11,7 +11,6 @@ from omegaconf import OmegaConf
 from tensordict import TensorDict
 
 from nrnh_torchrl.algorithms import build_algorithm
-from nrnh_torchrl.envs import make_env
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.n_step import STEPS_KEY, NStepReturns
 from tests.conftest import CONF, compose_cfg
@@ -104,23 +103,15 @@ def test_bad_n_and_batched_frames_are_refused():
         NStepReturns(3, GAMMA)(_stream(8, 0).reshape(4, 2))
 
 
-@pytest.fixture(scope="module")
-def env():
-    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml"))
-    env = make_env(cfg, None, 0, None)
-    yield env
-    env.close()
-
-
 @pytest.mark.parametrize("algo", ["sac", "td3", "ddpg"])
-def test_targets_discount_by_the_steps_in_both_losses(env, algo):
+def test_targets_discount_by_the_steps_in_both_losses(stage1_env, algo):
     """torchrl's loss and the fast loss agree on a batch of 1- to 3-step transitions, and the steps matter."""
     cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
     cfg["hidden_sizes"], cfg["fast_losses"] = [32, 32], True
-    parts = build_algorithm(cfg, env)
+    parts = build_algorithm(cfg, stage1_env)
     g = torch.Generator().manual_seed(4)
     b = 64
-    td = env.fake_tensordict().expand(b).clone()
+    td = stage1_env.fake_tensordict().expand(b).clone()
     td["observation"] = torch.randn(td["observation"].shape, generator=g)
     td["next", "observation"] = torch.randn(td["observation"].shape, generator=g)
     td["action"] = torch.rand(td["action"].shape, generator=g) * 2 - 1
