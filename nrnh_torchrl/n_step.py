@@ -46,14 +46,15 @@ class NStepReturns:
         pending, self._pending = self._pending, None
         return None if pending is None else self._emit(pending, final=True)
 
-    def hold(self, frames: TensorDictBase) -> None:
-        """Put back frames from :attr:`pending` (a checkpoint's), to be emitted by the next call or flush."""
-        self._pending = frames
-
     @property
     def pending(self) -> TensorDictBase | None:
-        """The held-back 1-step frames (a checkpoint saves them with the replay buffer)."""
+        """The held-back 1-step frames: a checkpoint saves them with the replay buffer, and setting them from one
+        makes the next call or :meth:`flush` emit them first."""
         return self._pending
+
+    @pending.setter
+    def pending(self, frames: TensorDictBase | None) -> None:
+        self._pending = frames
 
     def _emit(self, stream: TensorDictBase, final: bool) -> TensorDictBase:
         length = stream.shape[0]

@@ -239,7 +239,7 @@ class OffPolicyPhase:
         if state.get("replay") is not None:
             self.replay.load_state_dict(expand_replay_state(state["replay"], self.replay.storage.max_size))
             if state.get("n_step_pending") is not None and self.n_step is not None:
-                self.n_step.hold(state["n_step_pending"])
+                self.n_step.pending = state["n_step_pending"]
                 self._flush_n_step()
         if state.get("env_rng") is not None:
             self._env_rng().bit_generator.state = state["env_rng"]
