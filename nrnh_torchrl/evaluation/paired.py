@@ -36,11 +36,19 @@ def compare_configuration(name: str, a: Sequence[Trajectory], b: Sequence[Trajec
         if not same_episode(ta, tb):
             raise ConfigError(f"configuration {name}, episode {i}: A and B did not run the same episode (start, "
                               "goal or obstacles differ); evaluate both with the same suite, seed and env_params")
-    sa = np.array([t.succeeded for t in a])
-    sb = np.array([t.succeeded for t in b])
+    return {"configuration": name, **paired_counts([t.succeeded for t in a], [t.succeeded for t in b])}
+
+
+def paired_counts(success_a: Sequence[bool], success_b: Sequence[bool]) -> dict:
+    """n, both success rates, the episodes only A / only B solved, and the exact McNemar p on those."""
+    sa, sb = np.asarray(success_a, dtype=bool), np.asarray(success_b, dtype=bool)
     only_a, only_b = int(np.sum(sa & ~sb)), int(np.sum(sb & ~sa))
-    return {"configuration": name, "n": len(a), "success_a": float(sa.mean()), "success_b": float(sb.mean()),
+    return {"n": len(sa), "success_a": float(sa.mean()), "success_b": float(sb.mean()),
             "only_a": only_a, "only_b": only_b, "p": mcnemar_exact(only_a, only_b)}
+
+
+def p_text(p: float) -> str:
+    return "< 0.001" if p < 0.001 else fmt(p, 3)
 
 
 def compare(dir_a: Path, dir_b: Path, out: Path | None = None) -> dict[str, Path]:
@@ -57,7 +65,7 @@ def compare(dir_a: Path, dir_b: Path, out: Path | None = None) -> dict[str, Path
     rows = [compare_configuration(n, load_trajectories(files_a[n]), load_trajectories(files_b[n])) for n in names]
     header = ["configuration", "n", "SR A", "SR B", "solved only by A", "solved only by B", "exact McNemar p"]
     table = [[r["configuration"], r["n"], fmt(r["success_a"], 2), fmt(r["success_b"], 2), r["only_a"], r["only_b"],
-              "< 0.001" if r["p"] < 0.001 else fmt(r["p"], 3)] for r in rows]
+              p_text(r["p"])] for r in rows]
     text = "\n".join([f"A: `{dir_a}`", "", f"B: `{dir_b}`", "", *md_table(header, table)]) + "\n"
     path = Path(out) if out is not None else Path(dir_a) / "paired.md"
     path.parent.mkdir(parents=True, exist_ok=True)

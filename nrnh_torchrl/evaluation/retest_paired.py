@@ -22,6 +22,7 @@ from pathlib import Path
 from nrnh_torchrl.cli import report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.algo_selection import finished_runs
+from nrnh_torchrl.evaluation.paired import p_text, paired_counts
 from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.stats import mcnemar_exact
 
@@ -54,11 +55,7 @@ def compare_pair(path_a: Path, a: Mapping, path_b: Path, b: Mapping) -> dict:
         if a[field] != b[field]:
             raise ConfigError(f"{path_a} and {path_b} did not run the same episodes ({field}: {a[field]!r} against "
                               f"{b[field]!r}); re-test both with the same --episodes on the same env")
-    sa, sb = _successes(a), _successes(b)
-    only_a = sum(x and not y for x, y in zip(sa, sb, strict=True))
-    only_b = sum(y and not x for x, y in zip(sa, sb, strict=True))
-    return {"n": len(sa), "success_a": sum(sa) / len(sa), "success_b": sum(sb) / len(sb), "only_a": only_a,
-            "only_b": only_b, "p": mcnemar_exact(only_a, only_b)}
+    return paired_counts(_successes(a), _successes(b))
 
 
 def _wanted(frames: str, key: tuple[int, int], config: Mapping) -> bool:
@@ -92,7 +89,7 @@ def markdown(root_a: Path, root_b: Path, rows: Sequence[Mapping]) -> str:
     header = ["seed", "frames", "n", "fresh SR A", "fresh SR B", "solved only by A", "solved only by B",
               "exact McNemar p"]
     body = [[r["seed"], r["frames"], r["n"], fmt(r["success_a"]), fmt(r["success_b"]), r["only_a"], r["only_b"],
-             "< 0.001" if r["p"] < 0.001 else fmt(r["p"], 3)] for r in rows]
+             p_text(r["p"])] for r in rows]
     return "\n".join([f"A: `{root_a}`", "", f"B: `{root_b}`", "", *md_table(header, body), ""])
 
 
