@@ -3,9 +3,12 @@
 Runs the real off-policy phase (``nrnh_torchrl.runners.run_offpolicy``'s parts) on SphereNav stage 1 with
 ``train.async_collection`` false and true, alternating, and prints the steady-state frames/s of each and their
 ratio (target ≥ 1.5×). Steady state = from the first collected batch to the last, so the spawn of the
-worker process (printed separately) and the random warm-up frames are not counted. One learner thread.
+worker process (printed separately) and the random warm-up frames are not counted. One learner thread unless
+``--threads`` lists more: each count runs in both modes, and the ratios are taken against the one-thread
+single-process loop (the default, ``threads=auto``), whose competing simulator makes two threads slower there.
 
     python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2] [--fast-losses] [--width 256]
+                                          [--threads 1 2]
 
 The smaller the networks (``--width``), the larger collection's share of a frame, and the more there is to overlap.
 ``--stock-norm`` adds a third contestant: the single-process loop with torchrl's own VecNormV2 in the training
@@ -101,16 +104,20 @@ def main() -> None:
     ap.add_argument("--fast-losses", action="store_true", help="algo.fast_losses=true (a faster learner)")
     ap.add_argument("--width", type=int, default=256, help="hidden width of actor and critics (two layers)")
     ap.add_argument("--stock-norm", action="store_true", help="also the single-process loop with torchrl's VecNormV2")
+    ap.add_argument("--threads", type=int, nargs="+", default=[1], help="learner (main-process) thread counts")
     args = ap.parse_args()
-    torch.set_num_threads(1)
     print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
-    # (async collection, lean normaliser) per contestant
-    modes = {"same process": (False, True), "own process (async)": (True, True)}
+    # (async collection, lean normaliser, learner threads) per contestant
+    modes = {"same process": (False, True, 1), "own process (async)": (True, True, 1)}
+    for n in (t for t in args.threads if t != 1):
+        modes[f"same process, {n} threads"] = (False, True, n)
+        modes[f"own process (async), {n} threads"] = (True, True, n)
     if args.stock_norm:
-        modes["same process, torchrl VecNormV2"] = (False, False)
+        modes["same process, torchrl VecNormV2"] = (False, False, 1)
     runs: dict[str, list[tuple[float, float, float]]] = {name: [] for name in modes}
     for _ in range(args.repeats):  # alternating, so drifting load hits all alike
-        for name, (async_mode, lean) in modes.items():
+        for name, (async_mode, lean, threads) in modes.items():
+            torch.set_num_threads(threads)
             runs[name].append(run_once(args.algo, args.frames, args.warmup, async_mode, args.fast_losses, args.width,
                                        lean))
     fps = {m: statistics.median(r[0] for r in v) for m, v in runs.items()}
@@ -118,12 +125,16 @@ def main() -> None:
     learning = {m: statistics.median(r[2] for r in v) for m, v in runs.items()}
     losses = "fast losses" if args.fast_losses else "stock losses"
     print(f"\n{args.algo} ({losses}), {args.width} x {args.width}, UTD 1, 50 frames per batch, {args.frames} frames "
-          f"({args.warmup} random), 1 learner thread\n")
+          f"({args.warmup} random)\n")
     print("| collection | frames/s after warm-up | s to first batch | main process in updates |")
     print("|---|---|---|---|")
     for name in modes:
         print(f"| {name} | {fps[name]:.1f} | {first[name]:.2f} | {learning[name]:.0%} |")
     print(f"\nasync / sync frames/s: {fps['own process (async)'] / fps['same process']:.2f}")
+    for n in (t for t in args.threads if t != 1):
+        print(f"async, {n} learner threads / sync, 1 thread: "
+              f"{fps[f'own process (async), {n} threads'] / fps['same process']:.2f}; "
+              f"sync, {n} threads / sync, 1 thread: {fps[f'same process, {n} threads'] / fps['same process']:.2f}")
     if args.stock_norm:
         print(f"LeanVecNorm / VecNormV2 frames/s, same process: "
               f"{fps['same process'] / fps['same process, torchrl VecNormV2']:.2f}")
