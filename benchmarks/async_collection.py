@@ -5,7 +5,7 @@ Runs the real off-policy phase (``nrnh_torchrl.runners.run_offpolicy``'s parts) 
 ratio (target ≥ 1.5×). Steady state = from the first collected batch to the last, so the spawn of the
 worker process (printed separately) and the random warm-up frames are not counted. One learner thread unless
 ``--threads`` lists more: each count runs in both modes, and the ratios are taken against the one-thread
-single-process loop (the default, ``threads=auto``), whose competing simulator makes two threads slower there.
+single-process loop (what ``threads=auto`` runs).
 
     python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2] [--fast-losses] [--width 256]
                                           [--threads 1 2]
@@ -106,6 +106,8 @@ def main() -> None:
     ap.add_argument("--stock-norm", action="store_true", help="also the single-process loop with torchrl's VecNormV2")
     ap.add_argument("--threads", type=int, nargs="+", default=[1], help="learner (main-process) thread counts")
     args = ap.parse_args()
+    if any(t < 1 for t in args.threads):
+        ap.error(f"--threads {args.threads}: every thread count must be an integer >= 1")
     print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
     # (async collection, lean normaliser, learner threads) per contestant
     modes = {"same process": (False, True, 1), "own process (async)": (True, True, 1)}
