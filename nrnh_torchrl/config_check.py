@@ -82,6 +82,10 @@ def check_config(cfg: Mapping) -> None:
     if cfg["train"].get("async_collection", False) and cfg["train"].get("exact_resume", False):
         raise ConfigError("train.async_collection=true cannot be combined with train.exact_resume=true "
                           "(the collection process's timing makes a run non-reproducible)")
+    schedule = cfg["train"].get("lr_schedule", "constant")
+    if schedule != "constant" and cfg["algo"].get("kind", "offpolicy") != "offpolicy":
+        raise ConfigError(f"train.lr_schedule={schedule!r} applies to off-policy training (algo.kind=offpolicy); "
+                          f"algo.kind={cfg['algo']['kind']!r} does not read it: allowed here: constant")
     exact = cfg["train"].get("exact_resume", False)
     if not isinstance(exact, bool):
         raise ConfigError(f"train.exact_resume={exact!r} is invalid; expected true or false")

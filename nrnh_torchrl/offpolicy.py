@@ -37,6 +37,7 @@ from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of, summarize
 from nrnh_torchrl.learner import Learner
+from nrnh_torchrl.lr_schedule import LRSchedule
 from nrnh_torchrl.n_step import NStepReturns
 from nrnh_torchrl.rng import rng_state, set_rng_state
 from nrnh_torchrl.run_logger import MetricLogger
@@ -191,6 +192,11 @@ class OffPolicyPhase:
         self._update_credit = 0.0
         self.checkpoints_written: list[str] = []
         self.n_step = self._n_step_returns(algo, parts)
+        tr = cfg["train"]
+        # built before any checkpoint is loaded: it reads the base rates off the fresh optimisers
+        self.lr_schedule = LRSchedule(parts.groups, tr.get("lr_schedule", "constant"),
+                                      tr.get("lr_final_fraction", 0.1), int(tr["init_random_frames"]),
+                                      int(tr["total_frames"]))
 
     @staticmethod
     def _n_step_returns(algo: Mapping, parts: AlgorithmParts) -> NStepReturns | None:
@@ -373,6 +379,7 @@ class OffPolicyPhase:
         next_log = (p.frames // every_log + 1) * every_log
         bar = tqdm(total=total, initial=p.frames, unit="fr", disable=not tr["progress_bar"], dynamic_ncols=True)
         t0, f0, last_sr = time.perf_counter(), p.frames, float("nan")
+        lr_factor = self.lr_schedule.factor(p.frames)
         restart = False
         last_losses: dict[str, float] = {}
         sample = uniform_sampler(self.replay)
@@ -385,6 +392,7 @@ class OffPolicyPhase:
                 self._record_episodes(finished_episodes(batch, self.term_names))
                 self._store(batch)
                 if p.frames >= int(tr["init_random_frames"]):
+                    lr_factor = self.lr_schedule.apply(p.frames)
                     n_updates = self._updates_for(n)
                     for i in range(n_updates):  # only the last update's losses can be logged: convert only those
                         reported = self.learner.update(sample(), report=i == n_updates - 1)
@@ -394,7 +402,8 @@ class OffPolicyPhase:
                 if p.frames >= next_log:
                     next_log += every_log
                     fps = (p.frames - f0) / max(1e-9, time.perf_counter() - t0)
-                    self._log({f"train/{k}": v for k, v in last_losses.items()} | {"train/fps": fps})
+                    self._log({f"train/{k}": v for k, v in last_losses.items()}
+                              | {"train/fps": fps, "train/lr_factor": lr_factor})
                 if p.frames >= next_eval and p.frames < total:
                     next_eval += every_eval
                     result = self.evaluate(int(ev["episodes"]))

@@ -55,7 +55,9 @@ def finetune_config(ckpt_cfg: Mapping, entry: SuiteEntry, settings: Mapping) -> 
     cfg["env"], cfg["seed"] = entry.env, int(entry.train_seed)
     cfg["train"].update(total_frames=frames, frames_per_batch=int(settings["frames_per_batch"]), init_random_frames=0,
                         utd_ratio=utd, checkpoint_every_frames=frames + 1, keep_checkpoints=1,
-                        save_replay_buffer=False, progress_bar=False)
+                        save_replay_buffer=False, progress_bar=False,
+                        # the configured rates, also for an agent trained with annealed ones (lr_schedule.py)
+                        lr_schedule="constant")
     cfg["eval"]["every_frames"] = frames + 1  # no periodic evaluation; before/after are done here
     if settings.get("fast_losses") is not None:  # the same losses on a faster path (algorithms/fast_losses.py)
         cfg["algo"]["fast_losses"] = bool(settings["fast_losses"])
