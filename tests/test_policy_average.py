@@ -65,7 +65,7 @@ def test_one_checkpoint_reproduces_its_in_training_evaluation(trained):
     """The output's evaluation runs the episodes the training loop ran: bit for bit on an unchanged actor."""
     summary = json.loads((trained / "summary.json").read_text())
     logged = next(e for e in summary["eval_history"] if e["frames"] == 200)
-    result = in_training_evaluation(trained / "checkpoints" / "ckpt_0000000200.pt")
+    result = in_training_evaluation(resolve_checkpoint(trained / "checkpoints" / "ckpt_0000000200.pt"))
     assert {k: result[k] for k in ("n", "success_rate", "mean_return", "mean_length")} == \
         {k: logged[k] for k in ("n", "success_rate", "mean_return", "mean_length")}
 

@@ -1,6 +1,6 @@
 """Average the actor weights of a run's last checkpoints into one checkpoint: a post-hoc weight average (SWA).
 
-    python -m nrnh_torchrl.evaluation.policy_average <run dir> [--last-frames 25000] [--out <run>/averaged]
+    python -m nrnh_torchrl.evaluation.policy_average <run dir> [--last-frames 25000] [--out DIR]
     python -m nrnh_torchrl.evaluation.policy_average <ckpt> <ckpt> ... --out <dir>
 
 In neither the thesis nor the published code. At a constant learning rate the stage-1 policy keeps moving:
@@ -32,7 +32,7 @@ from nrnh_torchrl.checkpoint import CheckpointManager, load_checkpoint
 from nrnh_torchrl.errors import CheckpointError, ConfigError
 from nrnh_torchrl.evaluation.direct import evaluate_direct
 from nrnh_torchrl.evaluation.metrics import summarize
-from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint, restore_agent
+from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, resolve_checkpoint, restore_agent
 
 ACTOR_PREFIX = "actor_network_params."
 # entries of the training config that must agree for weights to be averaged: the same networks on the same inputs
@@ -91,9 +91,8 @@ def average_checkpoints(paths: Sequence[Path], out_dir: Path) -> Path:
     return CheckpointManager(out_dir, keep=10**6).save(state, int(state["progress"]["frames"]))
 
 
-def in_training_evaluation(path: Path) -> dict:
+def in_training_evaluation(ckpt: LoadedCheckpoint) -> dict:
     """The checkpoint's policy on its run's in-training evaluation episodes, as the training loop evaluates it."""
-    ckpt = resolve_checkpoint(path)
     cfg = ckpt.config
     seed = int(cfg["seed"]) + int(cfg["eval"]["seed_offset"])
     agent = restore_agent(ckpt, cfg["env"], seed)
@@ -106,9 +105,9 @@ def in_training_evaluation(path: Path) -> dict:
 
 def write_summary(checkpoint: Path, out_dir: Path) -> Path:
     """``out_dir/summary.json`` for the averaged checkpoint: the run's identity and the averaged actor's evaluation."""
-    state = load_checkpoint(checkpoint)
-    cfg, frames = state["config"], int(state["progress"]["frames"])
-    result = in_training_evaluation(checkpoint)
+    ckpt = resolve_checkpoint(checkpoint)
+    cfg, frames, state = ckpt.config, ckpt.frames, ckpt.state
+    result = in_training_evaluation(ckpt)
     summary = {"env": cfg["env"].get("name"), "algo": cfg["algo"].get("name"), "reward": (cfg.get("reward") or {})
                .get("name"), "seed": int(cfg["seed"]), "frames": frames, "eval": result,
                "eval_history": [{"frames": frames, **result}], "checkpoints": [str(checkpoint)],
@@ -123,22 +122,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("sources", nargs="+", type=Path, help="one run folder, or checkpoint files of one run")
     ap.add_argument("--last-frames", type=int, default=25_000,
                     help="with a run folder: average the checkpoints of its last N frames (default 25000)")
-    ap.add_argument("--out", type=Path, default=None, help="output folder (default <run>/averaged)")
+    ap.add_argument("--out", type=Path, default=None,
+                    help="output folder (default with a run folder: <run>/eval/averaged_last<N>)")
     args = ap.parse_args(argv)
     try:
         if len(args.sources) == 1 and args.sources[0].is_dir():
             run_dir = args.sources[0]
             paths = last_checkpoints(run_dir, args.last_frames)
-            out = run_dir / "eval" / f"averaged_last{args.last_frames}"
+            out = args.out or run_dir / "eval" / f"averaged_last{args.last_frames}"
         else:
             missing = [str(p) for p in args.sources if not p.is_file()]
             if missing:
                 raise CheckpointError(f"not checkpoint files: {', '.join(missing)}; give one run folder or files")
-            paths, out = args.sources, None
-            if args.out is None:
+            paths, out = args.sources, args.out
+            if out is None:
                 raise ConfigError("--out is required when averaging checkpoint files")
-        written = average_checkpoints(paths, args.out or out)
-        summary = write_summary(written, args.out or out)
+        written = average_checkpoints(paths, out)
+        summary = write_summary(written, out)
     except (ConfigError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
