@@ -53,6 +53,26 @@ def test_alignment_uses_unit_vectors_and_is_zero_at_rest():
     assert term("alignment")(state(goal_dir_x=1.0)) == 0.0
 
 
+def test_alignment_min_speed_withholds_the_bonus_from_a_near_still_robot():
+    creeping = state(velocity_x=0.1, goal_dir_x=1.0)
+    assert term("alignment")(creeping) == pytest.approx(1.0)
+    assert term("alignment", min_speed=0.16)(creeping) == 0.0
+    assert term("alignment", min_speed=0.16)(state(velocity_x=0.2, goal_dir_x=1.0)) == pytest.approx(1.0)
+
+
+def test_still_align_preset_gates_alignment_at_the_stall_speed():
+    """The preset's speed is the stall term's distance per env step, so no step is both stalled and aligned."""
+    from envs.sim.client import TIMESTEP
+    from envs.sphere_nav_presets import SphereNavConfig
+    from tests.conftest import compose_cfg
+
+    cfg = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
+    terms = cfg.reward.terms
+    step_s = SphereNavConfig().substeps * TIMESTEP
+    assert terms.alignment.min_speed == pytest.approx(terms.stall.threshold / step_s)
+    assert cfg.algo.n_step == 3 and terms.alignment.weight == 0.2
+
+
 def test_slow_stall_goal_shaping():
     s = state(velocity_x=2.0, min_lidar=0.55, step_displacement=0.001, distance=1.0)
     assert term("slow", margin=1.1)(s) == pytest.approx(-2.0 * 0.55 / 1.1)
