@@ -8,7 +8,9 @@ import pytest
 import yaml
 
 from envs.rewards import TERMS, RewardState, WeightedReward, build_term
-from envs.sphere_nav_presets import REWARDS
+from envs.sim.client import TIMESTEP
+from envs.sphere_nav_presets import REWARDS, SphereNavConfig
+from tests.conftest import compose_cfg
 
 CONF = Path(__file__).resolve().parents[2] / "conf" / "reward"
 
@@ -61,11 +63,7 @@ def test_alignment_min_speed_withholds_the_bonus_from_a_near_still_robot():
 
 
 def test_still_align_preset_gates_alignment_at_the_stall_speed():
-    """The preset's speed is the stall term's distance per env step, so no step is both stalled and aligned."""
-    from envs.sim.client import TIMESTEP
-    from envs.sphere_nav_presets import SphereNavConfig
-    from tests.conftest import compose_cfg
-
+    """The preset's speed is the stall term's distance per env step: the bonus stops where the stall penalty starts."""
     cfg = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
     terms = cfg.reward.terms
     step_s = SphereNavConfig().substeps * TIMESTEP
