@@ -9,7 +9,7 @@ import yaml
 
 from envs.rewards import TERMS, RewardState, WeightedReward, build_term
 from envs.sim.client import TIMESTEP
-from envs.sphere_nav_presets import REWARDS, SphereNavConfig
+from envs.sphere_nav_presets import REWARDS, resolve_config
 from tests.conftest import compose_cfg
 
 CONF = Path(__file__).resolve().parents[2] / "conf" / "reward"
@@ -66,7 +66,7 @@ def test_still_align_preset_gates_alignment_at_the_stall_speed():
     """The preset's speed is the stall term's distance per env step: the bonus stops where the stall penalty starts."""
     cfg = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
     terms = cfg.reward.terms
-    step_s = SphereNavConfig().substeps * TIMESTEP
+    step_s = resolve_config(preset=cfg.env.params.preset).substeps * TIMESTEP  # the env this preset trains on
     assert terms.alignment.min_speed == pytest.approx(terms.stall.threshold / step_s)
     assert cfg.algo.n_step == 3 and terms.alignment.weight == 0.2
 
