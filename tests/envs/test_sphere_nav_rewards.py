@@ -62,13 +62,24 @@ def test_alignment_min_speed_withholds_the_bonus_from_a_near_still_robot():
     assert term("alignment", min_speed=0.16)(state(velocity_x=0.2, goal_dir_x=1.0)) == pytest.approx(1.0)
 
 
-def test_still_align_preset_gates_alignment_at_the_stall_speed():
+@pytest.mark.parametrize(
+    "preset", ["stage1_sac_lidar_rate_nstep3_still_align", "stage1_sac_lidar_rate_nstep3_still_align_warm20k"]
+)
+def test_still_align_preset_gates_alignment_at_the_stall_speed(preset):
     """The preset's speed is the stall term's distance per env step: the bonus stops where the stall penalty starts."""
-    cfg = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
+    cfg = compose_cfg([f"+experiment={preset}"])
     terms = cfg.reward.terms
     step_s = resolve_config(preset=cfg.env.params.preset).substeps * TIMESTEP  # the env this preset trains on
     assert terms.alignment.min_speed == pytest.approx(terms.stall.threshold / step_s)
     assert cfg.algo.n_step == 3 and terms.alignment.weight == 0.2
+
+
+def test_warm20k_preset_only_lengthens_the_random_warm_up():
+    base = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
+    warm = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k"])
+    assert (base.train.init_random_frames, warm.train.init_random_frames) == (5000, 20000)
+    warm.train.init_random_frames = base.train.init_random_frames
+    assert warm == base
 
 
 def test_slow_stall_goal_shaping():
