@@ -62,12 +62,9 @@ def test_alignment_min_speed_withholds_the_bonus_from_a_near_still_robot():
     assert term("alignment", min_speed=0.16)(state(velocity_x=0.2, goal_dir_x=1.0)) == pytest.approx(1.0)
 
 
-@pytest.mark.parametrize(
-    "preset", ["stage1_sac_lidar_rate_nstep3_still_align", "stage1_sac_lidar_rate_nstep3_still_align_warm20k"]
-)
-def test_still_align_preset_gates_alignment_at_the_stall_speed(preset):
+def test_still_align_preset_gates_alignment_at_the_stall_speed():
     """The preset's speed is the stall term's distance per env step: the bonus stops where the stall penalty starts."""
-    cfg = compose_cfg([f"+experiment={preset}"])
+    cfg = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
     terms = cfg.reward.terms
     step_s = resolve_config(preset=cfg.env.params.preset).substeps * TIMESTEP  # the env this preset trains on
     assert terms.alignment.min_speed == pytest.approx(terms.stall.threshold / step_s)
@@ -75,6 +72,7 @@ def test_still_align_preset_gates_alignment_at_the_stall_speed(preset):
 
 
 def test_warm20k_preset_only_lengthens_the_random_warm_up():
+    """Equal to the gated preset in everything else, so the gate test above covers its reward too."""
     base = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
     warm = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k"])
     assert (base.train.init_random_frames, warm.train.init_random_frames) == (5000, 20000)
