@@ -44,6 +44,13 @@ train:
   lr_final_fraction: 0.1
   # collect in a separate process (both cores: env stepping overlaps updates); the policy lags up to 2 batches
   async_collection: false
+  # training envs only (not in the papers; prioritised level replay in its simplest form, envs/sim/scene_replay.py):
+  # with probability prob a training episode replays the scene of an earlier failed one, each at most
+  # max_replays times, from a queue of capacity scenes. prob 0 = off (every scene drawn afresh, as in the thesis)
+  failed_scene_replay:
+    prob: 0.0
+    max_replays: 2
+    capacity: 256
 
 obs_norm:
   enabled: true

@@ -19,6 +19,7 @@ from envs.sim.arena import IDENTITY, ObstaclePool, create_floor, create_marker, 
 from envs.sim.client import TIMESTEP, PhysicsClient
 from envs.sim.lidar import PlanarLidar
 from envs.sim.sampling import Layout, LayoutSpec, Region, sample_layout, sample_start
+from envs.sim.scene_replay import SceneReplay
 from envs.sim.sim_env import SimEnvMixin
 from envs.sphere_nav_presets import SphereNavConfig, resolve_config, reward_terms
 
@@ -109,6 +110,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._min_lidar = math.inf
         self._previous_ranges = np.zeros(cfg.lidar_rays)
         self._camera = None
+        self._scene_replay: SceneReplay | None = None
 
     # ----------------------------------------------------------------- public API
     @property
@@ -121,6 +123,16 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         return tuple(self._cylinders)
 
     @property
+    def scene_replay(self) -> SceneReplay | None:
+        """The failed-scene replay of a training env (:meth:`enable_scene_replay`); None on every other env."""
+        return self._scene_replay
+
+    def enable_scene_replay(self, prob: float, max_replays: int, capacity: int) -> SceneReplay:
+        """From now on, replay failed episodes' scenes (see :mod:`envs.sim.scene_replay`); training envs only."""
+        self._scene_replay = SceneReplay(prob, max_replays, capacity)
+        return self._scene_replay
+
+    @property
     def layout(self) -> Layout | None:
         """The current episode's obstacles (boxes, cylinders and their motion)."""
         return self._layout
@@ -129,7 +141,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         super().reset(seed=seed)
         cfg, cid = self.config, self._sim.id
         self._pool.park_all()
-        layout, start = self._sample_scene()
+        replay = self._scene_replay
+        layout, start = self._sample_scene() if replay is None else replay.draw(self.np_random, self._sample_scene)
         for box in layout.boxes:
             self._body_kind[self._pool.box(box.center, box.half_extents)] = HIT_BOX
         self._cylinders = [self._pool.cylinder(c.center, c.radius) for c in layout.cylinders]
@@ -182,6 +195,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         state.timeout = truncated = not terminated and self._steps >= cfg.max_steps
         reward = self._reward(state, self._terms)
         self._episode_terms += self._terms
+        if self._scene_replay is not None and (terminated or truncated):
+            self._scene_replay.episode_end(state.success)
         return self._obs.copy(), reward, terminated, truncated, self._info(hit)
 
     def render(self) -> np.ndarray | None:

@@ -17,6 +17,7 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +43,7 @@ from nrnh_torchrl.n_step import NStepReturns
 from nrnh_torchrl.rng import rng_state, set_rng_state
 from nrnh_torchrl.run_logger import MetricLogger
 from nrnh_torchrl.running_norm import loc_scale
+from nrnh_torchrl.scene_replay import enable_scene_replay, replaying_env, scene_replay_settings
 
 log = logging.getLogger(__name__)
 
@@ -185,7 +187,12 @@ class OffPolicyPhase:
         self.log_prefix = log_prefix
         # picklable builder of another training env like ``train_env``: train.async_collection runs it in a
         # collection process (nrnh_torchrl/async_collection.py)
+        # train.failed_scene_replay: the training env (and the collection process's) replays failed scenes
+        replay_settings = scene_replay_settings(cfg["train"])
+        self.scene_replay = enable_scene_replay(train_env, replay_settings)
         self.env_factory = env_factory
+        if env_factory is not None and replay_settings is not None:
+            self.env_factory = partial(replaying_env, env_factory, replay_settings)
         self.progress = Progress()
         # obs_norm.replay=raw: the replay holds raw observations (see nrnh_torchrl.envs.raw_replay)
         self.raw_replay = raw_replay(cfg.get("obs_norm")) and RAW_OBS_KEY in train_env.observation_spec.keys()
@@ -222,6 +229,7 @@ class OffPolicyPhase:
             # the gymnasium env's own generator draws starts and layouts; without it a resumed run
             # would replay the episodes that followed the seed instead of continuing the stream
             "env_rng": self._env_rng().bit_generator.state,
+            "scene_replay": None if self.scene_replay is None else self.scene_replay.state_dict(),
             "config": dict(self.cfg),
             "checkpoints_written": list(self.checkpoints_written),
             "extra_modules": {k: m.state_dict() for k, m in self.parts.extra_modules.items()},
@@ -249,6 +257,8 @@ class OffPolicyPhase:
                 self._flush_n_step()
         if state.get("env_rng") is not None:
             self._env_rng().bit_generator.state = state["env_rng"]
+        if self.scene_replay is not None and state.get("scene_replay") is not None:
+            self.scene_replay.load_state_dict(state["scene_replay"])
         set_rng_state(state["rng"])
 
     def _env_rng(self) -> np.random.Generator:
@@ -288,6 +298,14 @@ class OffPolicyPhase:
 
     def _log(self, metrics: Mapping[str, object]) -> None:
         self.logger.log({self.log_prefix + k: v for k, v in metrics.items()}, step=self.progress.frames)
+
+    def _replay_counts(self) -> dict[str, float]:
+        """Scenes replayed so far and queued now (in-process collection only: in async mode the collection
+        process's env replays, and its queue is not seen here)."""
+        if self.scene_replay is None or self.cfg["train"].get("async_collection", False):
+            return {}
+        return {"train/replayed_scenes": float(self.scene_replay.replayed),
+                "train/queued_scenes": float(len(self.scene_replay))}
 
     # ---------------------------------------------------------------- loop
     def _updates_for(self, frames: int) -> int:
@@ -403,7 +421,7 @@ class OffPolicyPhase:
                     next_log += every_log
                     fps = (p.frames - f0) / max(1e-9, time.perf_counter() - t0)
                     self._log({f"train/{k}": v for k, v in last_losses.items()}
-                              | {"train/fps": fps, "train/lr_factor": lr_factor})
+                              | {"train/fps": fps, "train/lr_factor": lr_factor} | self._replay_counts())
                 if p.frames >= next_eval and p.frames < total:
                     next_eval += every_eval
                     result = self.evaluate(int(ev["episodes"]))

@@ -67,6 +67,13 @@ CONFIG_CASES = [
      "broken.yaml: cannot be parsed (while parsing a flow sequence"),
     ("car_layout_missing", CAR_DQN + ["env.params.layout={tmp}/none.yaml"],
      "none.yaml does not exist"),
+    # failed-scene replay of training envs
+    ("scene_replay_prob", QUIET + ["train.failed_scene_replay.prob=1.5"],
+     "train.failed_scene_replay.prob=1.5 is invalid; allowed: a number in [0, 1]"),
+    ("scene_replay_unknown_key", QUIET + ["+train.failed_scene_replay.weight=2"],
+     "train.failed_scene_replay has unknown keys ['weight']; allowed: ['prob', 'max_replays', 'capacity']"),
+    ("scene_replay_on_ur3", NO_STEPS + ["env=ur3_reach", "algo=dqn", "train.failed_scene_replay.prob=0.5"],
+     "train.failed_scene_replay.prob=0.5 needs an env that can replay its scenes; UR3ReachEnv cannot"),
 ]
 
 

@@ -183,7 +183,10 @@ IN_PROCESS = [a for a in TINY if not a.startswith("logger")] + ["logger=none", "
     ["algo=td3"],
     ["algo=ddpg", "algo.buffer_size=60"],  # the replay buffer has wrapped by the 100-frame checkpoint
     ["env=spherenav_stage3", "reward=spherenav_curriculum"],  # static boxes and moving cylinders
-], ids=["td3", "ddpg_wrapped_replay", "sac_moving_obstacles"])
+    # 20-step episodes all fail, so failed scenes are queued and replayed on both sides of the checkpoint
+    ["env=spherenav_stage3", "reward=spherenav_curriculum", "env.params.max_steps=20",
+     "train.failed_scene_replay.prob=0.5"],
+], ids=["td3", "ddpg_wrapped_replay", "sac_moving_obstacles", "failed_scene_replay"])
 def test_exact_resume_in_process(extra, tmp_path):
     """Resumed from its first checkpoint, a run ends exactly like the run that went on (exploration noise,
     replay, obstacle motion); without exact_resume it would not (see the SIGKILL tests' negative check)."""

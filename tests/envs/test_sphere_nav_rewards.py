@@ -80,6 +80,14 @@ def test_warm20k_preset_only_lengthens_the_random_warm_up():
     assert warm == base
 
 
+def test_replay_preset_only_adds_failed_scene_replay():
+    base = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k"])
+    replay = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k_replay"])
+    assert (base.train.failed_scene_replay.prob, replay.train.failed_scene_replay.prob) == (0.0, 0.3)
+    replay.train.failed_scene_replay.prob = 0.0
+    assert replay == base
+
+
 def test_slow_stall_goal_shaping():
     s = state(velocity_x=2.0, min_lidar=0.55, step_displacement=0.001, distance=1.0)
     assert term("slow", margin=1.1)(s) == pytest.approx(-2.0 * 0.55 / 1.1)
