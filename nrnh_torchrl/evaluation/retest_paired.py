@@ -58,7 +58,8 @@ def compare_pair(path_a: Path, a: Mapping, path_b: Path, b: Mapping) -> dict:
     return paired_counts(_successes(a), _successes(b))
 
 
-def _wanted(frames: str, key: tuple[int, int], config: Mapping) -> bool:
+def frames_wanted(frames: str, key: tuple[int, int], config: Mapping) -> bool:
+    """Whether ``--frames`` (final, all or a frame count) selects the re-test of (seed, frames) ``key``."""
     if frames == "all":
         return True
     if frames == "final":
@@ -71,7 +72,7 @@ def paired_rows(root_a: Path, root_b: Path, frames: str = "final") -> list[dict]
     if frames not in ("final", "all") and not frames.isdigit():
         raise ConfigError(f"--frames {frames!r} is invalid; allowed: final, all or a frame count")
     a, b = retested(root_a), retested(root_b)
-    keys = [k for k in sorted(a) if k in b and _wanted(frames, k, a[k][1]) and _wanted(frames, k, b[k][1])]
+    keys = [k for k in sorted(a) if k in b and frames_wanted(frames, k, a[k][1]) and frames_wanted(frames, k, b[k][1])]
     if not keys:
         raise ConfigError(f"{root_a} and {root_b} share no re-tested (seed, frames) for --frames {frames} "
                           f"(A: {sorted(a)}; B: {sorted(b)})")
