@@ -25,7 +25,7 @@ def test_shared_failures_stand_out_against_independence(tmp_path):
     for root, seed, outcomes in (("a", 1, "ttsssssc"), ("a", 2, "ctssssss"), ("b", 1, "tcsstsss")):
         _run(tmp_path / root, f"s{seed}", seed, {100: "ssssssss", 200: outcomes}, final=200)
     runs = collect([tmp_path / "a", tmp_path / "b"])
-    assert [label for label, _ in runs] == ["a/s1@200", "a/s2@200", "b/s1@200"]
+    assert [label for label, _, _ in runs] == ["a/s1@200", "a/s2@200", "b/s1@200"]
     result = analyse(runs, top=3)
     assert [h["observed"] for h in result["histogram"]] == [4, 2, 0, 2]
     rates = [3 / 8, 2 / 8, 3 / 8]

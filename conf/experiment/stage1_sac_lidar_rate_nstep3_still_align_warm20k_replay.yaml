@@ -1,10 +1,11 @@
 # @package _global_
 # stage1_sac_lidar_rate_nstep3_still_align_warm20k with failed-scene replay (not in the thesis; prioritised level
 # replay in its simplest form, envs/sim/scene_replay.py): 30 % of training episodes replay the scene (layout,
-# obstacle motion, start) of an earlier failed training episode, each at most twice. The warm20k runs' fresh
-# failures at 150k were concentrated on a few scenes (a start boxed in near a corner, a box between start and
-# goal); 16 runs of the family fail the same fresh episodes far more often than chance. Evaluation envs never
-# replay. Measured: README "SAC on curriculum stage 1".
+# obstacle motion, start) of an earlier failed training episode, each at most twice. The family's fresh failures
+# sit in particular scenes: of 200 fresh episodes, 9 were failed by at least 6 of 11 final checkpoints (0.011
+# expected if runs failed independently of the episode), and every one of the 9 has a box across the straight
+# start-goal line (47 % of the never-failed ones do). Evaluation envs never replay. Measured: README "SAC on
+# curriculum stage 1" (python -m nrnh_torchrl.evaluation.hard_episodes <re-tested folders> --scenes).
 defaults:
   - stage1_sac_lidar_rate_nstep3_still_align_warm20k
 

@@ -1,6 +1,7 @@
 """Which fresh episodes do many runs fail? Failure counts per episode against what independent runs would give.
 
-    python -m nrnh_torchrl.evaluation.hard_episodes <root> [<root> ...] [--frames final|<frames>] [--out DIR]
+    python -m nrnh_torchrl.evaluation.hard_episodes <root> [<root> ...] [--frames final|<frames>] [--scenes]
+                                                    [--out DIR]
 
 Every root is a folder of runs re-tested by ``nrnh_torchrl.evaluation.retest``; their re-tests met the same fresh
 episodes (evaluate.py's seeds do not depend on the run). If runs failed independently of the episode, the number
@@ -8,11 +9,15 @@ of runs failing one episode would follow the Poisson-binomial law of the runs' o
 episodes failed by most runs than that law allows means the failures sit in particular scenes (the layout, not
 the agent's luck): the case for training more on such scenes. Writes ``hard_episodes.md`` and ``.csv``: the
 observed and expected number of episodes per failure count, then the hardest episodes with their failure kinds.
+``--scenes`` (SphereNav) adds what the scenes of the hard, the sometimes-failed and the never-failed episodes look
+like (``scene_geometry.py``: start clearance, a box across the start-goal line).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import statistics
 import sys
 from collections import Counter
 from collections.abc import Mapping, Sequence
@@ -20,16 +25,19 @@ from pathlib import Path
 
 import numpy as np
 
+from nrnh_torchrl.checkpoint import load_checkpoint
 from nrnh_torchrl.cli import report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.retest_paired import frames_wanted, retested
+from nrnh_torchrl.evaluation.scene_geometry import scene_rows
 
 SAME_EPISODES = ("trained_env", "seed", "n")
 
 
-def collect(roots: Sequence[Path], frames: str = "final") -> list[tuple[str, Mapping]]:
-    """(run label, re-test configuration) of every selected checkpoint; all must have met the same episodes."""
+def collect(roots: Sequence[Path], frames: str = "final") -> list[tuple[str, Mapping, Path]]:
+    """(run label, re-test configuration, its results file) of every selected checkpoint; all must have met the
+    same episodes."""
     if frames != "final" and not frames.isdigit():
         raise ConfigError(f"--frames {frames!r} is invalid; allowed: final or a frame count")
     runs = []
@@ -46,7 +54,7 @@ def collect(roots: Sequence[Path], frames: str = "final") -> list[tuple[str, Map
             if config[field] != first[field]:
                 raise ConfigError(f"{path} and {first_path} did not run the same episodes ({field}: "
                                   f"{config[field]!r} against {first[field]!r}); re-test both alike")
-    return [(label, config) for label, config, _ in runs]
+    return runs
 
 
 def poisson_binomial(p: Sequence[float]) -> np.ndarray:
@@ -59,19 +67,19 @@ def poisson_binomial(p: Sequence[float]) -> np.ndarray:
     return dist
 
 
-def analyse(runs: Sequence[tuple[str, Mapping]], top: int = 10) -> dict:
+def analyse(runs: Sequence[tuple[str, Mapping, Path]], top: int = 10) -> dict:
     """Per-episode failure counts, their histogram against independence, and the ``top`` hardest episodes."""
-    failed = np.array([[e["outcome"] != "success" for e in c["episodes"]] for _, c in runs], dtype=bool)
+    failed = np.array([[e["outcome"] != "success" for e in c["episodes"]] for _, c, _ in runs], dtype=bool)
     n_runs, n = failed.shape
     counts = failed.sum(axis=0)
     expected = n * poisson_binomial(failed.mean(axis=1).tolist())
     observed = np.bincount(counts, minlength=n_runs + 1)
     half = (n_runs + 1) // 2
-    kinds = [Counter(c["episodes"][i].get("failure") or c["episodes"][i]["outcome"] for _, c in runs
+    kinds = [Counter(c["episodes"][i].get("failure") or c["episodes"][i]["outcome"] for _, c, _ in runs
                      if c["episodes"][i]["outcome"] != "success") for i in range(n)]
     order = sorted(range(n), key=lambda i: (-counts[i], i))[:top]
     return {
-        "runs": [label for label, _ in runs], "episodes": n,
+        "runs": [label for label, _, _ in runs], "episodes": n, "failed_by": counts.tolist(),
         "histogram": [{"failed_by": k, "observed": int(observed[k]), "expected": float(expected[k])}
                       for k in range(n_runs + 1)],
         "at_least_half": {"runs": half, "observed": int(observed[half:].sum()),
@@ -80,6 +88,25 @@ def analyse(runs: Sequence[tuple[str, Mapping]], top: int = 10) -> dict:
         "hardest": [{"index": i, "failed_by": int(counts[i]), "kinds": dict(kinds[i].most_common())} for i in order
                     if counts[i] > 0],
     }
+
+
+def scene_groups(runs: Sequence[tuple[str, Mapping, Path]], failed_by: Sequence[int]) -> list[dict]:
+    """Scene measures of the episodes failed by at least half the runs, by fewer, and by none."""
+    _, config, path = runs[0]
+    train_cfg = load_checkpoint(Path(json.loads(path.read_text())["checkpoint"]))["config"]
+    scenes = scene_rows(train_cfg["env"], train_cfg.get("reward"), int(config["seed"]), int(config["n"]))
+    half = (len(runs) + 1) // 2
+    groups = (("failed by at least half", lambda k: k >= half), ("failed by fewer", lambda k: 0 < k < half),
+              ("never failed", lambda k: k == 0))
+    out = []
+    for name, member in groups:
+        rows = [r for r, k in zip(scenes, failed_by, strict=True) if member(k)]
+        if rows:
+            out.append({"group": name, "episodes": len(rows),
+                        "box_across": sum(r["box_across"] for r in rows) / len(rows),
+                        "start_clearance_median": statistics.median(r["start_clearance"] for r in rows),
+                        "start_goal_distance_median": statistics.median(r["start_goal_distance"] for r in rows)})
+    return out
 
 
 def markdown(result: Mapping) -> str:
@@ -95,12 +122,22 @@ def markdown(result: Mapping) -> str:
     lines += md_table(["episode", "failed by", "failure kinds"],
                       [[r["index"], r["failed_by"], ", ".join(f"{k} {v}" for k, v in r["kinds"].items())]
                        for r in result["hardest"]])
+    if result.get("scenes"):
+        lines += ["", "Their scenes (a box across the straight start-goal line; the shortest lidar range at the "
+                  "start):", ""]
+        lines += md_table(["episodes", "n", "box across the line", "start clearance, median (m)",
+                           "start-goal distance, median (m)"],
+                          [[g["group"], g["episodes"], fmt(g["box_across"]), fmt(g["start_clearance_median"]),
+                            fmt(g["start_goal_distance_median"])] for g in result["scenes"]])
     return "\n".join([*lines, ""])
 
 
 def hard_episodes_report(roots: Sequence[Path], frames: str = "final", out_dir: Path | None = None,
-                         top: int = 10) -> dict[str, Path]:
-    result = analyse(collect(roots, str(frames)), top)
+                         top: int = 10, scenes: bool = False) -> dict[str, Path]:
+    runs = collect(roots, str(frames))
+    result = analyse(runs, top)
+    if scenes:
+        result["scenes"] = scene_groups(runs, result["failed_by"])
     blank = {"kind": "", "failed_by": "", "observed": "", "expected": "", "episode": "", "kinds": ""}
     rows = [blank | {"kind": "histogram", **r} for r in result["histogram"]] + [
         blank | {"kind": "hardest", "failed_by": r["failed_by"], "episode": r["index"],
@@ -115,8 +152,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--frames", default="final", help="final (default) or one checkpoint's frames")
     parser.add_argument("--out", type=Path, default=None, help="output folder (default: the first root)")
     parser.add_argument("--top", type=int, default=10, help="hardest episodes listed")
+    parser.add_argument("--scenes", action="store_true", help="describe the scenes of each group (SphereNav)")
     args = parser.parse_args(argv)
-    return report_or_exit(lambda: hard_episodes_report(args.roots, args.frames, args.out, args.top))
+    return report_or_exit(lambda: hard_episodes_report(args.roots, args.frames, args.out, args.top, args.scenes))
 
 
 if __name__ == "__main__":
