@@ -92,3 +92,24 @@ def test_an_env_without_it_never_replays():
     env = gym.make("SphereNav-v0", preset="stage3", max_steps=3).unwrapped
     assert env.scene_replay is None
     env.close()
+
+
+def test_the_collection_process_env_replays_too():
+    """train.async_collection builds its env in another process from a pickled factory: it must replay as well."""
+    import pickle
+    from functools import partial
+
+    from omegaconf import OmegaConf
+
+    from nrnh_torchrl.envs import gym_unwrapped, make_env
+    from nrnh_torchrl.scene_replay import replaying_env, scene_replay_settings
+    from tests.conftest import CONF
+
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml"))
+    settings = scene_replay_settings({"failed_scene_replay": {"prob": 0.4, "max_replays": 2, "capacity": 16}})
+    assert scene_replay_settings({"failed_scene_replay": {"prob": 0.0, "max_replays": 2, "capacity": 16}}) is None
+    factory = pickle.loads(pickle.dumps(partial(replaying_env, partial(make_env, cfg, None, 3, None), settings)))
+    env = factory()
+    replay = gym_unwrapped(env).scene_replay
+    assert (replay.prob, replay.max_replays, replay.capacity) == (0.4, 2, 16)
+    env.close()
