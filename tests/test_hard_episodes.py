@@ -34,6 +34,7 @@ def test_shared_failures_stand_out_against_independence(tmp_path):
         poisson_binomial(rates)[2:]))}
     assert [(h["index"], h["failed_by"]) for h in result["hardest"]] == [(0, 3), (1, 3), (4, 1)]
     assert result["hardest"][0]["kinds"] == {"timeout": 2, "collision": 1}
+    assert result["hardest"][2]["runs"] == ["b/s1@200"]
     # an earlier checkpoint selects other re-tests: nothing failed there
     assert analyse(collect([tmp_path / "a"], "100"))["never_failed"] == 8
 

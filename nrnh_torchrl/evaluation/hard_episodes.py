@@ -85,8 +85,9 @@ def analyse(runs: Sequence[tuple[str, Mapping, Path]], top: int = 10) -> dict:
         "at_least_half": {"runs": half, "observed": int(observed[half:].sum()),
                           "expected": float(expected[half:].sum())},
         "never_failed": int(observed[0]), "never_solved": int(observed[n_runs]),
-        "hardest": [{"index": i, "failed_by": int(counts[i]), "kinds": dict(kinds[i].most_common())} for i in order
-                    if counts[i] > 0],
+        "hardest": [{"index": i, "failed_by": int(counts[i]), "kinds": dict(kinds[i].most_common()),
+                     "runs": [label for (label, _, _), f in zip(runs, failed[:, i], strict=True) if f]}
+                    for i in order if counts[i] > 0],
     }
 
 
@@ -119,9 +120,9 @@ def markdown(result: Mapping) -> str:
     lines += md_table(["failed by (runs)", "episodes observed", "expected if independent"],
                       [[r["failed_by"], r["observed"], fmt(r["expected"])] for r in result["histogram"]])
     lines += ["", "Hardest episodes:", ""]
-    lines += md_table(["episode", "failed by", "failure kinds"],
-                      [[r["index"], r["failed_by"], ", ".join(f"{k} {v}" for k, v in r["kinds"].items())]
-                       for r in result["hardest"]])
+    lines += md_table(["episode", "failed by", "failure kinds", "runs that failed it"],
+                      [[r["index"], r["failed_by"], ", ".join(f"{k} {v}" for k, v in r["kinds"].items()),
+                        ", ".join(r["runs"])] for r in result["hardest"]])
     if result.get("scenes"):
         lines += ["", "Their scenes (a box across the straight start-goal line; the shortest lidar range at the "
                   "start):", ""]
@@ -138,10 +139,11 @@ def hard_episodes_report(roots: Sequence[Path], frames: str = "final", out_dir: 
     result = analyse(runs, top)
     if scenes:
         result["scenes"] = scene_groups(runs, result["failed_by"])
-    blank = {"kind": "", "failed_by": "", "observed": "", "expected": "", "episode": "", "kinds": ""}
+    blank = {"kind": "", "failed_by": "", "observed": "", "expected": "", "episode": "", "kinds": "", "runs": ""}
     rows = [blank | {"kind": "histogram", **r} for r in result["histogram"]] + [
         blank | {"kind": "hardest", "failed_by": r["failed_by"], "episode": r["index"],
-                 "kinds": ";".join(f"{k}:{v}" for k, v in r["kinds"].items())} for r in result["hardest"]]
+                 "kinds": ";".join(f"{k}:{v}" for k, v in r["kinds"].items()), "runs": ";".join(r["runs"])}
+        for r in result["hardest"]]
     return write_md_csv(Path(out_dir) if out_dir is not None else Path(roots[0]), "hard_episodes",
                         markdown(result), rows)
 
