@@ -11,6 +11,7 @@ from typing import Any
 
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.run_logger import BACKENDS
+from nrnh_torchrl.scene_replay import scene_replay_settings
 
 
 def _get(cfg: Mapping, dotted: str) -> Any:
@@ -86,6 +87,12 @@ def check_config(cfg: Mapping) -> None:
     if schedule != "constant" and cfg["algo"].get("kind", "offpolicy") != "offpolicy":
         raise ConfigError(f"train.lr_schedule={schedule!r} applies to off-policy training (algo.kind=offpolicy); "
                           f"algo.kind={cfg['algo']['kind']!r} does not read it: allowed here: constant")
+    replay = scene_replay_settings(cfg["train"])
+    if replay is not None and (cfg["algo"].get("kind", "offpolicy") != "offpolicy"
+                               or cfg["env"].get("family", "spherenav") != "spherenav"):
+        raise ConfigError(f"train.failed_scene_replay.prob={replay['prob']} applies to off-policy training on "
+                          f"SphereNav envs; algo.kind={cfg['algo'].get('kind', 'offpolicy')!r} on env family "
+                          f"{cfg['env'].get('family')!r} does not read it: allowed here: prob=0")
     exact = cfg["train"].get("exact_resume", False)
     if not isinstance(exact, bool):
         raise ConfigError(f"train.exact_resume={exact!r} is invalid; expected true or false")

@@ -73,7 +73,11 @@ CONFIG_CASES = [
     ("scene_replay_unknown_key", QUIET + ["+train.failed_scene_replay.weight=2"],
      "train.failed_scene_replay has unknown keys ['weight']; allowed: ['prob', 'max_replays', 'capacity']"),
     ("scene_replay_on_ur3", NO_STEPS + ["env=ur3_reach", "algo=dqn", "train.failed_scene_replay.prob=0.5"],
-     "train.failed_scene_replay.prob=0.5 needs an env that can replay its scenes; UR3ReachEnv cannot"),
+     "train.failed_scene_replay.prob=0.5 applies to off-policy training on SphereNav envs; algo.kind='offpolicy' "
+     "on env family 'ur3' does not read it"),
+    ("scene_replay_tabular", ["env=ur3_reach", "logger=none", "train.failed_scene_replay.prob=0.5"],
+     "algo.kind='tabular' on env family 'ur3' does not read it: allowed here: prob=0"),
+    ("scene_replay_car", CAR_DQN + ["train.failed_scene_replay.prob=0.5"], "on env family 'car' does not read it"),
 ]
 
 

@@ -84,16 +84,19 @@ def test_initial_rates_travel_in_the_optimiser_state():
         assert loaded["a"].optimizer.param_groups[0]["lr"] == pytest.approx(1e-3 * factor)
 
 
-def test_warm_up_fine_tuning_uses_the_configured_rates(tiny):
+def test_warm_up_fine_tuning_uses_the_configured_rates_and_fresh_scenes(tiny):
     from omegaconf import OmegaConf
 
     from nrnh_torchrl.evaluation.finetune import finetune_config
     from nrnh_torchrl.evaluation.suites import SuiteEntry
 
-    trained = OmegaConf.to_container(compose_cfg(tiny + ["train.lr_schedule=cosine"]), resolve=True)
+    trained = OmegaConf.to_container(compose_cfg(tiny + ["train.lr_schedule=cosine",
+                                                        "train.failed_scene_replay.prob=0.3"]), resolve=True)
     entry = SuiteEntry(id="WU-D", axis="warm_up", env=trained["env"], seed=5, params={}, train_seed=7)
     cfg = finetune_config(trained, entry, {"gradient_steps": 20, "frames_per_batch": 10})
     assert cfg["train"]["lr_schedule"] == "constant" and trained["train"]["lr_schedule"] == "cosine"
+    # nor does it replay failed scenes: the suite's protocol draws every scene afresh
+    assert cfg["train"]["failed_scene_replay"] is None and trained["train"]["failed_scene_replay"]["prob"] == 0.3
 
 
 def test_schedule_on_a_method_without_optimisers_is_refused():

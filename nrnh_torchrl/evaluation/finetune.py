@@ -57,7 +57,9 @@ def finetune_config(ckpt_cfg: Mapping, entry: SuiteEntry, settings: Mapping) -> 
                         utd_ratio=utd, checkpoint_every_frames=frames + 1, keep_checkpoints=1,
                         save_replay_buffer=False, progress_bar=False,
                         # the configured rates, also for an agent trained with annealed ones (lr_schedule.py)
-                        lr_schedule="constant")
+                        lr_schedule="constant",
+                        # the suite's protocol draws every scene afresh, also for an agent trained with replay
+                        failed_scene_replay=None)
     cfg["eval"]["every_frames"] = frames + 1  # no periodic evaluation; before/after are done here
     if settings.get("fast_losses") is not None:  # the same losses on a faster path (algorithms/fast_losses.py)
         cfg["algo"]["fast_losses"] = bool(settings["fast_losses"])
