@@ -58,7 +58,7 @@ def test_scene_groups_read_the_env_from_the_checkpoint(tmp_path):
         path = tmp_path / "a" / f"s{seed}" / "eval" / "retest" / "50" / "results.json"
         path.write_text(json.dumps(json.loads(path.read_text()) | {"checkpoint": str(ckpt)}))
     runs = collect([tmp_path / "a"])
-    groups = scene_groups(runs, [2, 1, 0, 0])
+    groups = scene_groups(runs, [2, 1, 0, 0], half=1)
     assert [(g["group"], g["episodes"]) for g in groups] == [
         ("failed by at least half", 2), ("never failed", 2)]
     rows = scene_rows(STAGE1, None, 77, 4)

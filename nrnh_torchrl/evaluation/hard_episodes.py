@@ -48,7 +48,7 @@ def collect(roots: Sequence[Path], frames: str = "final") -> list[tuple[str, Map
     if len(runs) < 2:
         raise ConfigError(f"need at least 2 re-tested checkpoints for --frames {frames}; found {len(runs)} below "
                           f"{[str(r) for r in roots]}")
-    first_label, first, first_path = runs[0]
+    _, first, first_path = runs[0]
     for _, config, path in runs[1:]:
         for field in SAME_EPISODES:
             if config[field] != first[field]:
@@ -91,12 +91,11 @@ def analyse(runs: Sequence[tuple[str, Mapping, Path]], top: int = 10) -> dict:
     }
 
 
-def scene_groups(runs: Sequence[tuple[str, Mapping, Path]], failed_by: Sequence[int]) -> list[dict]:
-    """Scene measures of the episodes failed by at least half the runs, by fewer, and by none."""
+def scene_groups(runs: Sequence[tuple[str, Mapping, Path]], failed_by: Sequence[int], half: int) -> list[dict]:
+    """Scene measures of the episodes failed by at least ``half`` of the runs, by fewer, and by none."""
     _, config, path = runs[0]
     train_cfg = load_checkpoint(Path(json.loads(path.read_text())["checkpoint"]))["config"]
     scenes = scene_rows(train_cfg["env"], train_cfg.get("reward"), int(config["seed"]), int(config["n"]))
-    half = (len(runs) + 1) // 2
     groups = (("failed by at least half", lambda k: k >= half), ("failed by fewer", lambda k: 0 < k < half),
               ("never failed", lambda k: k == 0))
     out = []
@@ -138,7 +137,7 @@ def hard_episodes_report(roots: Sequence[Path], frames: str = "final", out_dir: 
     runs = collect(roots, str(frames))
     result = analyse(runs, top)
     if scenes:
-        result["scenes"] = scene_groups(runs, result["failed_by"])
+        result["scenes"] = scene_groups(runs, result["failed_by"], result["at_least_half"]["runs"])
     blank = {"kind": "", "failed_by": "", "observed": "", "expected": "", "episode": "", "kinds": "", "runs": ""}
     rows = [blank | {"kind": "histogram", **r} for r in result["histogram"]] + [
         blank | {"kind": "hardest", "failed_by": r["failed_by"], "episode": r["index"],
