@@ -109,6 +109,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._centre = (0.0, 0.0, 0.0)
         self._min_lidar = math.inf
         self._previous_ranges = np.zeros(cfg.lidar_rays)
+        self._goal_frame = cfg.frame == "goal"
+        self._heading = (1.0, 0.0)  # goal frame: the world direction of the observation's +x axis
         self._camera = None
         self._scene_replay: SceneReplay | None = None
 
@@ -165,6 +167,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         ax, ay = self._check_action(action)
+        if self._goal_frame:
+            ax, ay = self._to_world(ax, ay)
         cfg, cid, robot = self.config, self._sim.id, self._robot
         scale = cfg.force_scale
         if cfg.force_shield:
@@ -274,27 +278,36 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         for body, (x, y) in zip(self._cylinders, motion.positions().tolist()):
             p.resetBasePositionAndOrientation(body, (x, y, z), IDENTITY, physicsClientId=cid)
 
+    def _to_world(self, along: float, across: float) -> tuple[float, float]:
+        """A goal-frame action in world axes, about the goal direction the policy last observed; clipped."""
+        ux, uy = self._heading
+        ax, ay = along * ux - across * uy, along * uy + across * ux
+        return min(max(ax, -1.0), 1.0), min(max(ay, -1.0), 1.0)
+
     def _observe(self, state: RewardState) -> None:
         """Read the robot, scan, and refresh the observation buffer and the kinematic part of ``state``."""
         cid = self._sim.id
         self._centre = centre = p.getBasePositionAndOrientation(self._robot, physicsClientId=cid)[0]
         vx, vy, _ = p.getBaseVelocity(self._robot, physicsClientId=cid)[0]
-        ranges = self._lidar.scan(centre)
         px, py = centre[0], centre[1]
         dx, dy = self._goal[0] - px, self._goal[1] - py
         d = math.hypot(dx, dy)
         ux, uy = (dx / d, dy / d) if d > 0.0 else (0.0, 0.0)
+        if self._goal_frame:
+            # on the goal itself the bearing is undefined; keep the last one
+            self._heading = (ux, uy) if d > 0.0 else self._heading
+            ranges = self._lidar.scan(centre, self._heading)
+        else:
+            ranges = self._lidar.scan(centre)
         self._position = (px, py)
         self._min_lidar = float(np.minimum.reduce(ranges))
         state.distance, state.min_lidar = d, self._min_lidar
         state.velocity_x, state.velocity_y, state.goal_dir_x, state.goal_dir_y = vx, vy, ux, uy
-        values = {
-            "goal_rel": (dx, dy),
-            "goal_dir": (ux, uy),
-            "goal_dist": (d,),
-            "velocity": (vx, vy),
-            "position": (px, py),
-        }
+        rel, unit, vel = (dx, dy), (ux, uy), (vx, vy)
+        if self._goal_frame:
+            hx, hy = self._heading
+            rel, unit, vel = (d, 0.0), (float(d > 0.0), 0.0), (vx * hx + vy * hy, vy * hx - vx * hy)
+        values = {"goal_rel": rel, "goal_dir": unit, "goal_dist": (d,), "velocity": vel, "position": (px, py)}
         obs = self._obs
         if self._lidar_slot is not None:
             obs[self._lidar_slot] = ranges

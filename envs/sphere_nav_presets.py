@@ -11,6 +11,8 @@ from dataclasses import dataclass, fields
 from numbers import Integral, Real
 from typing import Any
 
+# ``frame``: the axes the observation and the action are expressed in (see SphereNavConfig).
+FRAMES = ("world", "goal")
 OBSERVATION_FEATURES = ("lidar", "lidar_rate", "goal_rel", "goal_dir", "goal_dist", "velocity", "position")
 CURRICULUM_OBSERVATION = ("lidar", "goal_rel", "velocity", "goal_dir", "goal_dist")
 # §3.2.2–3.3.2 order: 24 lidar + goal_rel + position + velocity + goal_dist = 31 dims.
@@ -79,6 +81,13 @@ class SphereNavConfig:
     reward → the preset's intended reward variant (the curriculum one without a preset). ``observation``
     concatenates features in the order given, from :data:`OBSERVATION_FEATURES`; ``lidar_rate`` (not in the
     thesis) is each ray's range change per second, clipped (``envs.sphere_nav.LIDAR_RATE_CLIP``).
+
+    ``frame="world"`` (the thesis) gives lidar ray k at 2πk/n from world +x and every vector feature and the
+    action in world axes. ``frame="goal"`` (not in the thesis) turns all of them about the vertical so that +x
+    points at the goal: ray 0 points at the goal, ``velocity`` is (along, across) the goal direction,
+    ``goal_rel`` is (d, 0), ``goal_dir`` is (1, 0), ``position`` stays in world axes, and the action (along,
+    across) is turned back to world axes and clipped to [-1, 1] per axis. A scene seen from any bearing then
+    looks the same to the policy, so it need not learn each bearing separately.
     """
 
     arena_size: float = 10.0
@@ -109,6 +118,7 @@ class SphereNavConfig:
     spawn_height: float | None = None
     lidar_rays: int = 24
     lidar_range: float | None = None
+    frame: str = "world"
     observation: tuple[str, ...] = CURRICULUM_OBSERVATION
     reward: Mapping[str, Any] | str | None = None
     legacy_ground_contact_collision: bool = False
@@ -168,6 +178,8 @@ class SphereNavConfig:
             raise _fail("lidar_range", lidar_range, f"null or a range > robot_radius={self.robot_radius}")
         set_(self, "lidar_range", lidar_range)
         set_(self, "observation", _features(self.observation))
+        if self.frame not in FRAMES:
+            raise _fail("frame", self.frame, f"one of {', '.join(FRAMES)}")
         if self.reward is not None and not isinstance(self.reward, str | Mapping):
             raise _fail(
                 "reward", self.reward, "null, a reward variant name, or a mapping term -> {weight, ...}"

@@ -20,6 +20,8 @@ params:
   # lidar: number of rays (the observation grows with it) and range in metres (null: max(10, 0.35 * arena))
   lidar_rays: 24
   lidar_range: null
+  # world: the thesis's world axes; goal: observation and action turned so +x points at the goal (not in the thesis)
+  frame: world
   legacy_ground_contact_collision: false
   legacy_lidar_fraction: false
   force_shield: false

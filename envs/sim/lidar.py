@@ -1,6 +1,7 @@
 """A planar lidar: ``n_rays`` horizontal rays at equal angular spacing, cast with one ``rayTestBatch``.
 
-Ray k points at angle 2πk/n from the world +x axis (counter-clockwise, world frame). Rays start on a circle of
+Ray k points at angle 2πk/n from the world +x axis (counter-clockwise, world frame), or from a given
+heading. Rays start on a circle of
 ``start_offset`` around the centre (the robot's surface), so the robot's own body can never be hit, but ranges
 are reported from the centre and capped at ``max_range``.
 """
@@ -45,20 +46,30 @@ class PlanarLidar:
         self._span = self.max_range - self.start_offset
         self._from = np.empty_like(self._near)
         self._to = np.empty_like(self._far)
+        self._turned = np.zeros_like(self.directions)
 
     @property
     def high(self) -> float:
         """Largest value :meth:`scan` can return."""
         return 1.0 if self.report_fraction else self.max_range
 
-    def scan(self, center: Sequence[float]) -> np.ndarray:
+    def scan(self, center: Sequence[float], heading: tuple[float, float] | None = None) -> np.ndarray:
         """Ranges (m) from ``center`` to the first hit along each ray, or raw hit fractions in fraction mode.
 
+        ``heading`` (a unit vector (cos θ, sin θ)) turns every ray by θ, so that ray 0 points along it.
         Fraction mode reproduces the published thesis code, which fed ``rayTestBatch``'s hit fraction (0–1 of
         the ray's length) to the agent as if it were metres.
         """
-        np.add(center, self._near, out=self._from)
-        np.add(center, self._far, out=self._to)
+        if heading is None:
+            np.add(center, self._near, out=self._from)
+            np.add(center, self._far, out=self._to)
+        else:
+            c, s = heading
+            d, t = self.directions, self._turned
+            t[:, 0] = c * d[:, 0] - s * d[:, 1]
+            t[:, 1] = s * d[:, 0] + c * d[:, 1]
+            np.add(center, t * self.start_offset, out=self._from)
+            np.add(center, t * self.max_range, out=self._to)
         hits = p.rayTestBatch(self._from, self._to, physicsClientId=self._client)
         fractions = np.fromiter(map(_FRACTION, hits), dtype=np.float64, count=self.n_rays)
         if self.report_fraction:

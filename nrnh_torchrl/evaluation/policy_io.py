@@ -71,11 +71,18 @@ def resolve_checkpoint(target: str | Path | None) -> LoadedCheckpoint:
 
 
 def _observation_layout(env_cfg: Mapping, reward_cfg: Mapping | None) -> tuple[tuple[int, ...], tuple | None]:
-    """Observation shape and (for SphereNav) feature list of an env config, from a briefly built env."""
+    """Observation shape and (for SphereNav) feature list and frame of an env config, from a briefly built env.
+
+    The frame is part of the layout: a goal-frame policy on world-frame observations of the same shape would
+    act on turned inputs without any error.
+    """
     env = make_gym_env(env_cfg, reward_cfg)
     try:
-        features = getattr(getattr(env.unwrapped, "config", None), "observation", None)
-        return tuple(env.observation_space.shape), (tuple(features) if features is not None else None)
+        config = getattr(env.unwrapped, "config", None)
+        features = getattr(config, "observation", None)
+        if features is None:
+            return tuple(env.observation_space.shape), None
+        return tuple(env.observation_space.shape), (*features, f"frame={getattr(config, 'frame', 'world')}")
     finally:
         env.close()
 
@@ -89,7 +96,8 @@ def check_compatible(ckpt: LoadedCheckpoint, env_cfg: Mapping) -> None:
         raise CheckpointError(f"checkpoint {ckpt.path} was trained on observations of shape {trained_shape}; "
                               f"env {name!r} gives shape {shape}")
     if trained_features is not None and features is not None and features != trained_features:
-        raise CheckpointError(f"checkpoint {ckpt.path} was trained on observation features {list(trained_features)}; "
+        raise CheckpointError(f"checkpoint {ckpt.path} was trained on observation features and frame "
+                              f"{list(trained_features)}; "
                               f"env {name!r} gives {list(features)}")
 
 
