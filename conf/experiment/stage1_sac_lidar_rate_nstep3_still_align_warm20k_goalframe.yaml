@@ -11,3 +11,5 @@ env:
   params:
     frame: goal
     observation: [lidar, lidar_rate, velocity, goal_dist]
+# Measured over seeds 1, 2, 6, 7: fresh 0.910 / 0.925 / 0.945 / 0.915, pooled 0.924 [0.903, 0.940], against 0.931
+# in world axes on the same seeds and episodes (paired p = 0.57; README "The goal frame does not help either").
