@@ -1,9 +1,8 @@
 """A planar lidar: ``n_rays`` horizontal rays at equal angular spacing, cast with one ``rayTestBatch``.
 
-Ray k points at angle 2πk/n from the world +x axis (counter-clockwise, world frame), or from a given
-heading. Rays start on a circle of
-``start_offset`` around the centre (the robot's surface), so the robot's own body can never be hit, but ranges
-are reported from the centre and capped at ``max_range``.
+Ray k points at angle 2πk/n from the world +x axis (counter-clockwise), or from a given heading. Rays start on
+a circle of ``start_offset`` around the centre (the robot's surface), so the robot's own body can never be hit,
+but ranges are reported from the centre and capped at ``max_range``.
 """
 
 from __future__ import annotations
