@@ -28,6 +28,14 @@ plots: true
 plot_episodes: 4
 # top-view GIFs per configuration (picked like the trajectory plots); also python -m nrnh_torchrl.evaluation.animate
 gif_episodes: 0
+# how the evaluation policy picks its action (nrnh_torchrl/evaluation/critic_guided.py): kind mean = the actor's
+# deterministic action; kind critic (SAC only, not in the thesis) = of the mean and candidates - 1 fixed
+# perturbations loc + spread * scale * eps (eps drawn once from seed), the one with the highest min(Q1, Q2)
+action_selection:
+  kind: mean
+  candidates: 16
+  spread: 1.0
+  seed: 0
 # failure classifier thresholds (nrnh_torchrl/evaluation/failures.py)
 failures:
   # a timeout is "freezing" when the final tail of the episode stays within this radius (m) of its centroid

@@ -102,6 +102,16 @@ def test_trained_env_suite_uses_the_checkpoints_env(trained, tmp_path):
     assert load_trajectories(row["trajectories"])[0].arena_size == 10.0  # the stage-1 arena it was trained in
 
 
+def test_critic_guided_actions_are_recorded_and_change_the_episodes(trained, tmp_path):
+    overrides = ["suite=trained_env", f"checkpoint={trained}", "workers=1", *SHORT]
+    mean = evaluate_in_process(overrides, tmp_path / "mean")
+    guided = evaluate_in_process([*overrides, "action_selection.kind=critic"], tmp_path / "critic")
+    assert mean["action_selection"]["kind"] == "mean" and guided["action_selection"]["kind"] == "critic"
+    assert "critic-guided deterministic actions (best of 16" in (tmp_path / "critic" / "report.md").read_text()
+    (m,), (g,) = mean["configurations"], guided["configurations"]
+    assert [e["path_length"] for e in m["episodes"]] != [e["path_length"] for e in g["episodes"]]
+
+
 def test_warm_up_fine_tunes_and_reports_deltas(trained, tmp_path):
     result = evaluate_in_process(
         ["suite=warm_up", f"checkpoint={trained}", "only=[WU-D]", "workers=1", "suite.gradient_steps=20",

@@ -96,7 +96,7 @@ def test_counts_cover_every_kind_and_skip_successes():
 
 def test_rules_from_config_validate():
     assert FailureRules.from_cfg({"freeze_radius": 2}).freeze_radius == 2.0
-    with pytest.raises(ConfigError, match="failures.bogus is not known"):
+    with pytest.raises(ConfigError, match=r"failures: unknown key\(s\) \[.bogus.\]; allowed: freeze_radius"):
         FailureRules.from_cfg({"bogus": 1})
     with pytest.raises(ConfigError, match="0 < tail_fraction <= 1"):
         FailureRules.from_cfg({"tail_fraction": 0})

@@ -61,6 +61,12 @@ def test_every_evaluated_checkpoint_is_retested_and_the_selection_is_marked(runs
     retest_report(root, episodes=3, workers=1, extra=SHORT)
     assert results.stat().st_mtime_ns == stamp
     assert json.loads(results.read_text())["episodes"] == 3
+    # other actions or other env params are another evaluation: never answered from the kept results
+    paths = retest_report(root, episodes=3, workers=1, extra=[*SHORT, "action_selection.kind=critic"])
+    assert json.loads(results.read_text())["action_selection"]["kind"] == "critic"
+    assert "critic-guided deterministic actions" in paths["markdown"].read_text()
+    retest_report(root, episodes=3, workers=1, extra=["env_params={max_steps:20}", "action_selection.kind=critic"])
+    assert json.loads(results.read_text())["env_params"] == {"max_steps": 20}
 
 
 def test_ties_go_to_the_later_checkpoint():

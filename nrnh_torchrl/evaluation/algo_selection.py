@@ -17,11 +17,12 @@ import argparse
 import json
 import sys
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from nrnh_torchrl.cli import add_suite_tool_arguments, report_or_exit
 from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection
 from nrnh_torchrl.evaluation.metrics import pooled_successes
 from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.stats import mean_or_none
@@ -107,13 +108,18 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
 
 
 def stale_results(path: Path, cfg: Mapping) -> bool:
-    """Whether ``path`` lacks results of this evaluation (episodes, seed, checkpoint file)."""
+    """Whether ``path`` lacks results of this evaluation (episodes, seed, checkpoint file, action selection,
+    env_params)."""
     if not path.is_file():
         return True
     old = json.loads(path.read_text())
     episodes = cfg.get("episodes") or cfg["suite"]["episodes"]
+    # results written before action_selection existed used the plain deterministic policy
+    selection = asdict(ActionSelection.from_cfg(cfg.get("action_selection")))
     return (old.get("episodes") != episodes or old.get("seed") != cfg["seed"]
-            or Path(old["checkpoint"]).resolve() != Path(cfg["checkpoint"]))
+            or Path(old["checkpoint"]).resolve() != Path(cfg["checkpoint"])
+            or old.get("action_selection", asdict(MEAN)) != selection
+            or old.get("env_params") != cfg.get("env_params"))
 
 
 # ------------------------------------------------------------------------------------------------ tables

@@ -17,6 +17,7 @@ from torchrl.envs import EnvBase
 
 from nrnh_torchrl.envs import gym_unwrapped
 from nrnh_torchrl.evaluation.batched import episode_seeds, play_batched, spare_envs
+from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection
 from nrnh_torchrl.evaluation.direct import DirectPolicy
 from nrnh_torchrl.evaluation.failures import FailureRules, classify_failure, count_failures
 from nrnh_torchrl.evaluation.metrics import Episode, summarize
@@ -38,6 +39,7 @@ class EvalTask:
     rules: FailureRules = FailureRules()
     save_trajectories: bool = True
     envs_per_worker: int = 8
+    selection: ActionSelection = MEAN
 
 
 def episode_metrics(pairs: Sequence[tuple[Episode, Trajectory]], rules: FailureRules) -> dict:
@@ -79,7 +81,7 @@ def run_evaluation_task(task: EvalTask) -> dict:
     t0 = time.perf_counter()
     entry = task.entry
     ckpt = resolve_checkpoint(task.checkpoint)
-    agent = restore_agent(ckpt, entry.env, entry.seed)
+    agent = restore_agent(ckpt, entry.env, entry.seed, selection=task.selection)
     try:
         with spare_envs(entry.env, ckpt.config.get("reward"), task.envs_per_worker, task.episodes) as spares:
             stats, trajectories = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,

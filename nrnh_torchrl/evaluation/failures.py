@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
-from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.errors import ConfigError, known_keys
 
 FAILURE_KINDS = (
     "wall_collision",
@@ -49,11 +49,7 @@ class FailureRules:
 
     @classmethod
     def from_cfg(cls, cfg: Mapping | None) -> FailureRules:
-        cfg = dict(cfg or {})
-        unknown = set(cfg) - {"freeze_radius", "circle_turns", "tail_fraction"}
-        if unknown:
-            raise ConfigError(f"failures.{sorted(unknown)[0]} is not known; allowed: freeze_radius, circle_turns, "
-                              "tail_fraction")
+        cfg = known_keys("failures", cfg, [f.name for f in fields(cls)])
         rules = cls(**{k: float(v) for k, v in cfg.items()})
         if not (rules.freeze_radius >= 0 and rules.circle_turns > 0 and 0 < rules.tail_fraction <= 1):
             raise ConfigError(f"failures={cfg!r} is invalid; allowed: freeze_radius >= 0, circle_turns > 0, "

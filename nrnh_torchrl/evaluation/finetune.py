@@ -23,6 +23,7 @@ from torchrl.envs.utils import ExplorationType
 from nrnh_torchrl.envs import make_env, obs_normalizer
 from nrnh_torchrl.evaluation.batched import spare_envs
 from nrnh_torchrl.evaluation.config_eval import entry_fields, evaluate_policy, write_trajectories
+from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection, selection_policy
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, resolve_checkpoint, restore_agent
 from nrnh_torchrl.evaluation.suites import SuiteEntry
@@ -45,6 +46,7 @@ class WarmUpTask:
     rules: FailureRules = FailureRules()
     save_trajectories: bool = True
     envs_per_worker: int = 8
+    selection: ActionSelection = MEAN
 
 
 def finetune_config(ckpt_cfg: Mapping, entry: SuiteEntry, settings: Mapping) -> dict:
@@ -119,7 +121,7 @@ def run_warm_up_task(task: WarmUpTask) -> dict:
     t0 = time.perf_counter()
     entry, out = task.entry, Path(task.out_dir)
     ckpt = resolve_checkpoint(task.checkpoint)
-    agent = restore_agent(ckpt, entry.env, entry.seed)
+    agent = restore_agent(ckpt, entry.env, entry.seed, selection=task.selection)
     try:
         with spare_envs(entry.env, ckpt.config.get("reward"), task.envs_per_worker, task.episodes) as spares:
             before, before_traj = evaluate_policy(agent.env, agent.policy, task.episodes, entry.seed, task.rules,
@@ -134,7 +136,8 @@ def run_warm_up_task(task: WarmUpTask) -> dict:
             dst.load_state_dict(src.state_dict())
             dst.freeze()
         with spare_envs(entry.env, ckpt.config.get("reward"), task.envs_per_worker, task.episodes) as spares:
-            after, after_traj = evaluate_policy(env, phase.parts.eval_policy, task.episodes, int(entry.after_seed),
+            after_policy = selection_policy(phase.parts, task.selection)
+            after, after_traj = evaluate_policy(env, after_policy, task.episodes, int(entry.after_seed),
                                                 task.rules, phase.term_names, spares)
     finally:
         env.close()

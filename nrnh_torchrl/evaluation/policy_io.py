@@ -20,6 +20,7 @@ from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.checkpoint import CKPT_DIR, CheckpointManager, load_checkpoint, one_line
 from nrnh_torchrl.envs import make_env, make_gym_env, obs_normalizer, reward_term_names
 from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection, selection_policy
 from nrnh_torchrl.learner import Learner
 
 
@@ -109,14 +110,16 @@ class RestoredAgent:
     parts: AlgorithmParts
     learner: Learner
     term_names: list[str]
+    selection: ActionSelection = MEAN
 
-    @property
+    @cached_property
     def policy(self) -> TensorDictModuleBase:
-        """The deterministic evaluation policy (use under ExplorationType.DETERMINISTIC)."""
-        return self.parts.eval_policy
+        """The deterministic evaluation policy (use under ExplorationType.DETERMINISTIC), picked by ``selection``."""
+        return selection_policy(self.parts, self.selection)
 
 
-def restore_agent(ckpt: LoadedCheckpoint, env_cfg: Mapping, seed: int, freeze_obs_norm: bool = True) -> RestoredAgent:
+def restore_agent(ckpt: LoadedCheckpoint, env_cfg: Mapping, seed: int, freeze_obs_norm: bool = True,
+                  selection: ActionSelection = MEAN) -> RestoredAgent:
     """Build ``env_cfg`` seeded with ``seed`` and the checkpoint's agent on it; frozen statistics by default."""
     check_compatible(ckpt, env_cfg)
     cfg, state = ckpt.config, ckpt.state
@@ -138,4 +141,4 @@ def restore_agent(ckpt: LoadedCheckpoint, env_cfg: Mapping, seed: int, freeze_ob
             raise CheckpointError(f"checkpoint {ckpt.path} does not load into its own algorithm config: "
                                   f"{one_line(exc)}") from exc
         raise
-    return RestoredAgent(env, parts, learner, reward_term_names(env))
+    return RestoredAgent(env, parts, learner, reward_term_names(env), selection)

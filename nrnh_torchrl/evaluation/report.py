@@ -189,6 +189,15 @@ def failure_table(result: Mapping) -> list[str]:
     return md_table(header, rows)
 
 
+def actions_line(result: Mapping) -> str:
+    """How the actions were chosen (results written before ``action_selection`` existed used the mean)."""
+    sel = result.get("action_selection") or {"kind": "mean"}
+    if sel["kind"] == "mean":
+        return "deterministic actions"
+    return (f"critic-guided deterministic actions (best of {sel['candidates']} candidates by min Q, "
+            f"spread {sel['spread']}, seed {sel['seed']})")
+
+
 def markdown_report(result: Mapping) -> str:
     kind, name = result["kind"], result["suite"]
     thesis = result["settings"].get("thesis") or {}
@@ -197,7 +206,7 @@ def markdown_report(result: Mapping) -> str:
              f"- checkpoint: `{result['checkpoint']}` ({result['checkpoint_frames']} frames, trained on "
              f"`{result['trained_env']}`, algo `{result['algo']}`)",
              f"- episodes per configuration: {result['episodes']}; base seed {result['seed']} "
-             "(per-configuration seeds: nrnh_torchrl/evaluation/suites.py); deterministic actions",
+             f"(per-configuration seeds: nrnh_torchrl/evaluation/suites.py); {actions_line(result)}",
              f"- workers: {result['workers']}; suite wall time: {result['wall_time_s']:.1f} s",
              f"- thesis values: {source}, "
              f"n = {thesis.get('n', '–')} per configuration", ""]

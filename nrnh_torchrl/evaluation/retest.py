@@ -8,7 +8,9 @@ evaluates every kept checkpoint that has an in-training evaluation on its own tr
 (``suite=trained_env``: evaluate.py's seeds, disjoint from training and from the in-training set), marks the
 checkpoint the in-training evaluations select (highest SR, the later one on a tie), and pools the fresh
 successes of the selected and of the final checkpoints over runs, with Wilson intervals. Writes ``retest.md``
-and ``retest.csv``; each checkpoint's suite result goes to ``<run>/eval/retest/<frames>/`` and is reused.
+and ``retest.csv``; each checkpoint's suite result goes to ``<run>/eval/retest/<frames>/`` and is reused (evaluated
+again when the overrides change it, e.g. ``action_selection.kind=critic``: re-test a variant in a folder of
+symlinked runs to keep both).
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from nrnh_torchrl.cli import add_suite_tool_arguments, report_or_exit
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.algo_selection import finished_runs, stale_results
 from nrnh_torchrl.evaluation.metrics import pooled_successes
-from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
+from nrnh_torchrl.evaluation.report import actions_line, fmt, md_table, write_md_csv
 
 DEFAULT_EPISODES = 200
 
@@ -63,12 +65,14 @@ def retest_rows(root: Path, episodes: int, workers: str | int, force: bool = Fal
         run_suites(jobs)
     rows = []
     for run_dir, summary, frames, history, out in plan:
-        fresh = json.loads((out / "results.json").read_text())["configurations"][0]
+        result = json.loads((out / "results.json").read_text())
+        fresh = result["configurations"][0]
         rows.append({"run": str(run_dir), "env": summary["env"], "algo": summary["algo"], "seed": summary["seed"],
                      "frames": frames, "train_n": history["n"], "train_success_rate": history["success_rate"],
                      "n": fresh["n"], "success_rate": fresh["success_rate"], "success_lo": fresh["success_ci"][0],
                      "success_hi": fresh["success_ci"][1], "collision_rate": fresh["collision_rate"],
-                     "timeout_rate": fresh["timeout_rate"], "final": frames == int(summary["frames"])})
+                     "timeout_rate": fresh["timeout_rate"], "final": frames == int(summary["frames"]),
+                     "actions": actions_line(result)})
     by_run: dict[str, list[dict]] = {}
     for r in rows:
         by_run.setdefault(r["run"], []).append(r)
@@ -93,8 +97,9 @@ def markdown(root: Path, rows: Sequence[Mapping]) -> str:
             quoted = sum(r["train_success_rate"] for r in chosen) / len(chosen)
             summary.append(f"- {label} ({len(chosen)} runs): fresh {k}/{n} = {k / n:.3f} [{lo:.3f}, {hi:.3f}]; "
                            f"their in-training SR, mean {quoted:.3f}")
+    actions = "; ".join(sorted({r["actions"] for r in rows}))
     return "\n".join([f"# Fresh re-test of `{root}`", "",
-                      "Each checkpoint on new episodes of its own training env (deterministic actions, "
+                      f"Each checkpoint on new episodes of its own training env ({actions}, "
                       "evaluate.py seeds, disjoint from training and from the in-training evaluation set).", "",
                       *md_table(header, body), "", *summary, ""])
 

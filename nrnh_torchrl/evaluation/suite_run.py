@@ -11,13 +11,14 @@ import logging
 import os
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.evaluation.config_eval import EvalTask, run_evaluation_task
+from nrnh_torchrl.evaluation.critic_guided import ActionSelection
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.finetune import WarmUpTask, run_warm_up_task
 from nrnh_torchrl.evaluation.parallel import map_tasks, resolve_workers
@@ -39,7 +40,8 @@ def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path) -> list:
     if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
         raise ConfigError(f"envs_per_worker={batch!r} is invalid; allowed: an integer >= 1")
     common = dict(checkpoint=checkpoint, episodes=suite.episodes, out_dir=str(out_dir), rules=rules,
-                  save_trajectories=bool(cfg.get("trajectories", True)), envs_per_worker=batch)
+                  save_trajectories=bool(cfg.get("trajectories", True)), envs_per_worker=batch,
+                  selection=ActionSelection.from_cfg(cfg.get("action_selection")))
     if suite.kind == "warm_up":
         settings = {k: suite.settings.get(k) for k in WARM_UP_KEYS}
         return [WarmUpTask(entry=e, settings=settings, **common) for e in suite.entries]
@@ -98,6 +100,7 @@ def _finish(prep: _Prepared, rows: list[dict], workers: int, wall: float) -> dic
         "trained_env": train_cfg["env"]["name"], "algo": train_cfg["algo"]["name"], "seed": cfg["seed"],
         "episodes": suite.episodes, "workers": workers, "envs_per_worker": prep.tasks[0].envs_per_worker,
         "wall_time_s": wall, "settings": suite.settings, "configurations": rows,
+        "action_selection": asdict(prep.tasks[0].selection), "env_params": cfg.get("env_params"),
     }
     tmp = out_dir / "results.json.tmp"
     tmp.write_text(json.dumps(result, indent=1) + "\n")
