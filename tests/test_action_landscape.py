@@ -1,0 +1,73 @@
+"""The action-landscape probe replays failed evaluation episodes exactly and ranks a grid of actions by min Q."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import torch
+from omegaconf import OmegaConf
+
+from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.evaluation.action_landscape import action_grid, main, probe, report
+from nrnh_torchrl.evaluation.suite_run import run_suite
+from nrnh_torchrl.evaluation.trajectories import load_trajectories
+from nrnh_torchrl.pipeline import run
+from tests.conftest import TINY, compose_cfg
+
+
+@pytest.fixture(scope="module")
+def evaluated(tmp_path_factory):
+    """A tiny SAC run on stage 1 and a trained_env evaluation of it in which every episode times out."""
+    root = tmp_path_factory.mktemp("landscape")
+    run(compose_cfg([*TINY, "env=spherenav_stage1", "reward=spherenav_curriculum", "logger=none"]),
+        run_dir=root / "run")
+    cfg = compose_cfg(["suite=trained_env", f"checkpoint={root / 'run'}", "workers=1", "episodes=3", "plots=false",
+                       "env_params={max_steps:25}"], config_name="evaluate")
+    result = run_suite(OmegaConf.to_container(cfg, resolve=True), root / "eval")
+    return root / "eval", result
+
+
+def test_grid_covers_every_heading_at_three_forces():
+    grid = action_grid(8)
+    assert grid.shape == (24, 2)
+    assert torch.allclose(grid.norm(dim=-1), torch.tensor([0.25] * 8 + [0.5] * 8 + [1.0] * 8))
+    assert torch.allclose(grid[8 + 2], torch.tensor([0.0, 0.5]), atol=1e-6)  # heading 2 of 8: +y
+    with pytest.raises(ConfigError, match="directions=0 is invalid"):
+        action_grid(0)
+
+
+def test_replay_ends_where_the_evaluated_episode_ended(evaluated):
+    folder, result = evaluated
+    (config,) = result["configurations"]
+    kinds = [e["failure"] for e in config["episodes"] if e["failure"] is not None]
+    assert kinds, "the 25-step episodes should all have failed"
+    kind = max(set(kinds), key=kinds.count)
+    rows = probe(folder, kind, directions=8)
+    trajectories = load_trajectories(config["trajectories"])
+    ends = [r for r in rows if r["at"] == "end"]
+    assert [r["episode"] for r in ends] == [e["index"] for e in config["episodes"] if e["failure"] == kind]
+    for r in ends:
+        # the state of the episode's last decision: one step before the recorded end
+        positions = trajectories[r["episode"]].positions
+        assert len(positions) == config["episodes"][r["episode"]]["length"] + 1
+        assert np.allclose(r["position"], positions[-2][:2], atol=1e-3)
+        assert not np.allclose(r["position"], positions[0][:2], atol=1e-3)
+    for r in rows:
+        assert r["q_best"] >= r["q_actor"] - r["q_range"] - 1e-6 and r["q_range"] >= 0
+        assert math.isclose(r["gain"], r["q_best"] - r["q_actor"], abs_tol=1e-9)
+    paths = report(folder, kind, directions=8)
+    assert f"# Action landscape of the {kind} episodes" in paths["markdown"].read_text()
+
+
+def test_bad_input_is_named(evaluated, tmp_path, capsys):
+    folder, _ = evaluated
+    assert main([str(folder), "--failure", "sleeping"]) == 2
+    assert "failure='sleeping' is invalid; allowed: wall_collision" in capsys.readouterr().err
+    assert main([str(tmp_path)]) == 2
+    assert "has no results.json" in capsys.readouterr().err
+    other = json.loads((folder / "results.json").read_text())
+    other["suite"] = "zero_shot"
+    (tmp_path / "results.json").write_text(json.dumps(other))
+    assert main([str(tmp_path)]) == 2
+    assert "reads a suite=trained_env result" in capsys.readouterr().err
