@@ -4,8 +4,9 @@
 # task is the same in simulated time. Why: at the frozen states of stage-1 freezing timeouts the twin critics are
 # nearly flat in the action (medians: min Q varies by 2.8-4.1 over 96 actions, the best 0.8-2.0 above the actor's,
 # which is zero force in 22 of 38 freezes; python -m nrnh_torchrl.evaluation.action_landscape), so SAC's entropy
-# term, largest at the squashed Gaussian's centre, holds the mean at zero force. An action's effect on the return scales with how long it is held, so a longer
-# decision period gives the critic a larger action signal (Tallec et al., 2019, on time discretisation).
+# term, largest at the squashed Gaussian's centre, holds the mean at zero force. An action's effect on the return
+# scales with how long it is held, so a longer decision period gives the critic a larger action signal (Tallec et
+# al., 2019, on time discretisation).
 # Frames here are 0.05 s decisions: 75 000 of them are the 150 000 thesis steps of 0.025 s.
 # Measured (seeds 1, 7): fresh 0.955 / 0.925, pooled 0.940 [0.912, 0.959], against 0.925 / 0.895 at 40 Hz
 # (README "SAC on curriculum stage 1").
