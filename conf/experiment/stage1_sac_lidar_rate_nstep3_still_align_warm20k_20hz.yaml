@@ -8,8 +8,8 @@
 # scales with how long it is held, so a longer decision period gives the critic a larger action signal (Tallec et
 # al., 2019, on time discretisation).
 # Frames here are 0.05 s decisions: 75 000 of them are the 150 000 thesis steps of 0.025 s.
-# Measured (seeds 1, 7): fresh 0.955 / 0.925, pooled 0.940 [0.912, 0.959], against 0.925 / 0.895 at 40 Hz
-# (README "SAC on curriculum stage 1").
+# Measured (seeds 1, 2, 6, 7): fresh 0.955 / 0.950 / 0.920 / 0.925, pooled 0.938 [0.919, 0.952], against 0.931
+# at 40 Hz with twice the updates (README "SAC on curriculum stage 1").
 defaults:
   - stage1_sac_lidar_rate_nstep3_still_align_warm20k
 
