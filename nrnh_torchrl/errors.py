@@ -14,6 +14,9 @@ class CheckpointError(RuntimeError):
 
 def known_keys(section: str, cfg: Mapping | None, allowed: Collection[str]) -> dict[str, Any]:
     """``cfg`` as a dict, or a ConfigError naming ``section``'s unknown keys and the allowed ones."""
+    if cfg is not None and not isinstance(cfg, Mapping):
+        # e.g. ``action_selection=critic`` for ``action_selection.kind=critic``: Hydra replaces the whole section
+        raise ConfigError(f"{section}={cfg!r} is invalid; allowed: a mapping of {', '.join(allowed)}")
     cfg = dict(cfg or {})
     unknown = sorted(set(cfg) - set(allowed))
     if unknown:

@@ -1,7 +1,6 @@
 """The action-landscape probe replays failed evaluation episodes exactly and ranks a grid of actions by min Q."""
 
 import json
-import math
 
 import numpy as np
 import pytest
@@ -53,11 +52,12 @@ def test_replay_ends_where_the_evaluated_episode_ended(evaluated):
         assert len(positions) == config["episodes"][r["episode"]]["length"] + 1
         assert np.allclose(r["position"], positions[-2][:2], atol=1e-3)
         assert not np.allclose(r["position"], positions[0][:2], atol=1e-3)
-    for r in rows:
-        assert r["q_best"] >= r["q_actor"] - r["q_range"] - 1e-6 and r["q_range"] >= 0
-        assert math.isclose(r["gain"], r["q_best"] - r["q_actor"], abs_tol=1e-9)
+    # the numbers at each state: tests/test_critic_guided.py checks them against the twin critics
+    assert [r["at"] for r in rows] == ["start", "end"] * len(ends)
     paths = report(folder, kind, directions=8)
-    assert f"# Action landscape of the {kind} episodes" in paths["markdown"].read_text()
+    text = paths["markdown"].read_text()
+    assert f"# Action landscape of the {kind} episodes" in text
+    assert "The actor's action is the one the evaluated policy took (deterministic actions)" in text
 
 
 def test_bad_input_is_named(evaluated, tmp_path, capsys):

@@ -6,7 +6,9 @@ from tensordict import TensorDict
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.evaluation.action_landscape import action_grid, landscape
 from nrnh_torchrl.evaluation.critic_guided import ActionSelection, CriticGuidedPolicy, selection_policy
+from nrnh_torchrl.evaluation.direct import DirectPolicy
 from tests.test_direct_eval import setup
 
 
@@ -62,6 +64,33 @@ def test_min_over_the_twin_critics_is_what_ranks(sac):
     assert not torch.allclose(each[0], each[1])
 
 
+def _min_q(parts, obs, actions):
+    """min(Q1, Q2) of each action at one observation, straight from the loss's twin Q networks."""
+    td = TensorDict({"observation": obs.expand(len(actions), -1), "action": actions}, [len(actions)])
+    each = []
+    for i in range(2):
+        with parts.loss.qvalue_network_params[i].to_module(parts.loss.qvalue_network):
+            each.append(parts.loss.qvalue_network(td.clone())["state_action_value"].squeeze(-1))
+    return torch.minimum(*each)
+
+
+def test_action_landscape_ranks_the_grid_by_the_lower_critic(sac):
+    """The landscape probe's numbers against the twin critics evaluated directly (action_landscape.py)."""
+    grid = action_grid(8)
+    for obs in observations(sac, 3):
+        with set_exploration_type(ExplorationType.DETERMINISTIC), torch.no_grad():
+            row = landscape(CriticGuidedPolicy(sac, ActionSelection(kind="critic")),
+                            DirectPolicy(sac.eval_policy, None, None), obs.numpy(), grid)
+            q_grid = _min_q(sac, obs, grid)
+            action = act(sac.eval_policy, obs)
+            q_actor = float(_min_q(sac, obs, action[None])[0])
+        assert row["q_best"] == pytest.approx(float(q_grid.max()), abs=1e-5)
+        assert row["best_action"] == [round(float(v), 3) for v in grid[int(q_grid.argmax())]]
+        assert row["q_range"] == pytest.approx(float(q_grid.max() - q_grid.min()), abs=1e-5) and row["q_range"] > 0
+        assert row["q_actor"] == pytest.approx(q_actor, abs=1e-5)
+        assert row["action_norm"] == pytest.approx(float(action.norm()), abs=1e-6)
+
+
 def test_actions_do_not_depend_on_batching(sac):
     obs = observations(sac, 6)
     policy = CriticGuidedPolicy(sac, ActionSelection(kind="critic", candidates=16, seed=4))
@@ -85,6 +114,9 @@ def test_non_sac_checkpoint_is_refused():
     ({"kind": "critic", "candidates": 0}, "candidates=0 is invalid"),
     ({"kind": "critic", "spread": -1.0}, "spread=-1.0 is invalid"),
     ({"kind": "critic", "n": 3}, r"unknown key\(s\) \['n'\]"),
+    # `action_selection=critic` (for `.kind=critic`): Hydra replaces the section with a string
+    ("critic", "action_selection='critic' is invalid; allowed: a mapping of kind, candidates"),
+    (["ab"], r"action_selection=\['ab'\] is invalid; allowed: a mapping"),
 ])
 def test_bad_settings_are_named(cfg, match):
     with pytest.raises(ConfigError, match=match):

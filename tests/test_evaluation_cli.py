@@ -9,7 +9,7 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
-from nrnh_torchrl.errors import CheckpointError
+from nrnh_torchrl.errors import CheckpointError, ConfigError
 from nrnh_torchrl.evaluation.suite_run import run_suite, run_suites
 from nrnh_torchrl.evaluation.suites import configuration_seed
 from nrnh_torchrl.evaluation.trajectories import load_trajectories
@@ -110,6 +110,20 @@ def test_critic_guided_actions_are_recorded_and_change_the_episodes(trained, tmp
     assert "critic-guided deterministic actions (best of 16" in (tmp_path / "critic" / "report.md").read_text()
     (m,), (g,) = mean["configurations"], guided["configurations"]
     assert [e["path_length"] for e in m["episodes"]] != [e["path_length"] for e in g["episodes"]]
+
+
+def test_critic_guided_refuses_a_non_sac_checkpoint_before_evaluating_any_suite(trained, tmp_path):
+    td3 = tmp_path / "td3"
+    run(compose_cfg(TINY + ["env=spherenav_stage1", "reward=spherenav_curriculum", "logger=none", "algo=td3"]),
+        run_dir=td3)
+    jobs = [(OmegaConf.to_container(compose_cfg(["suite=trained_env", f"checkpoint={ckpt}", "workers=1",
+                                                 "action_selection.kind=critic", *SHORT], config_name="evaluate"),
+                                    resolve=True), tmp_path / name)
+            for name, ckpt in (("sac_eval", trained), ("td3_eval", td3))]
+    with pytest.raises(ConfigError, match=r"kind=critic needs a SAC checkpoint.*ckpt_0000000300.pt was trained "
+                                          r"with algo=td3"):
+        run_suites(jobs)
+    assert not (tmp_path / "sac_eval" / "results.json").exists()
 
 
 def test_warm_up_fine_tunes_and_reports_deltas(trained, tmp_path):

@@ -98,6 +98,8 @@ def test_rules_from_config_validate():
     assert FailureRules.from_cfg({"freeze_radius": 2}).freeze_radius == 2.0
     with pytest.raises(ConfigError, match=r"failures: unknown key\(s\) \[.bogus.\]; allowed: freeze_radius"):
         FailureRules.from_cfg({"bogus": 1})
+    with pytest.raises(ConfigError, match="failures=3 is invalid; allowed: a mapping of freeze_radius"):
+        FailureRules.from_cfg(3)
     with pytest.raises(ConfigError, match="0 < tail_fraction <= 1"):
         FailureRules.from_cfg({"tail_fraction": 0})
     with pytest.raises(ValueError, match="outcome='crash'"):

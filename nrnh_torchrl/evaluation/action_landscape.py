@@ -35,7 +35,7 @@ from nrnh_torchrl.evaluation.critic_guided import ActionSelection, CriticGuidedP
 from nrnh_torchrl.evaluation.direct import DirectPolicy
 from nrnh_torchrl.evaluation.failures import FAILURE_KINDS
 from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint, restore_agent
-from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
+from nrnh_torchrl.evaluation.report import actions_line, fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.suites import expand_suite
 
 MAGNITUDES = (0.25, 0.5, 1.0)
@@ -95,12 +95,19 @@ def probe(result_dir: Path, failure: str = "freezing_timeout", directions: int =
     agent = restore_agent(ckpt, entry.env, entry.seed, selection=selection)
     rows = []
     try:
+        width = agent.env.action_spec.shape[-1]
+        if width != grid.shape[-1]:
+            raise ConfigError(f"action_landscape's grid is of planar forces (2 action dims); {ckpt.path} acts "
+                              f"with {width}")
         critic = CriticGuidedPolicy(agent.parts, ActionSelection(kind="critic"))
         act, env = DirectPolicy.for_env(agent.policy, agent.env), gym_unwrapped(agent.env)
         seeds = episode_seeds(entry.seed, int(config["n"]))
         with set_exploration_type(ExplorationType.DETERMINISTIC), torch.no_grad():
             for episode in episodes:
                 obs, info = env.reset(seed=seeds[episode["index"]])
+                if not isinstance(obs, np.ndarray):
+                    raise ConfigError(f"action_landscape needs a flat observation vector; {ckpt.path}'s env "
+                                      f"returns {type(obs).__name__}")
                 rows.append({"episode": episode["index"], "at": "start", "position": _xy(info),
                              **landscape(critic, act, obs, grid)})
                 for _ in range(int(episode["length"]) - 1):
@@ -137,7 +144,8 @@ def report(result_dir: Path, failure: str = "freezing_timeout", directions: int 
     text = "\n".join([f"# Action landscape of the {failure} episodes of `{result_dir}`", "",
                       f"min(Q1, Q2) over {directions * len(MAGNITUDES)} grid actions ({directions} headings at "
                       f"{', '.join(map(str, MAGNITUDES))} of full force), at each episode's start and last "
-                      "decision.", "",
+                      f"decision. The actor's action is the one the evaluated policy took "
+                      f"({actions_line(json.loads((Path(result_dir) / 'results.json').read_text()))}).", "",
                       *md_table(header, summary_rows(rows)), "",
                       *md_table(["episode", "state", "actor force", "Q actor", "Q best", "best action", "gain",
                                  "Q range"], detail), ""])

@@ -15,18 +15,20 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import sys
 from collections.abc import Iterator, Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
 from nrnh_torchrl.cli import add_suite_tool_arguments, report_or_exit
 from nrnh_torchrl.errors import ConfigError
-from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection
+from nrnh_torchrl.evaluation.identity import evaluation_identity, recorded_identity
 from nrnh_torchrl.evaluation.metrics import pooled_successes
 from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.stats import mean_or_none
 
+log = logging.getLogger(__name__)
 SUITES = ("trained_env", "unseen")
 # Tables 11 and 12 (the thesis gives no n; Table 12's TD3 collision rate is printed as "0.01%")
 THESIS_CONTROLLED = {
@@ -108,18 +110,23 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
 
 
 def stale_results(path: Path, cfg: Mapping) -> bool:
-    """Whether ``path`` lacks results of this evaluation (episodes, seed, checkpoint file, action selection,
-    env_params)."""
+    """Whether ``path`` lacks results of this evaluation: episodes, seed, checkpoint file and the rest of its
+    identity (action selection, env params, failure rules, configurations, suite settings; evaluation/identity.py).
+    Kept results of another evaluation are replaced, so say which part differs."""
     if not path.is_file():
         return True
     old = json.loads(path.read_text())
-    episodes = cfg.get("episodes") or cfg["suite"]["episodes"]
-    # results written before action_selection existed used the plain deterministic policy
-    selection = asdict(ActionSelection.from_cfg(cfg.get("action_selection")))
-    return (old.get("episodes") != episodes or old.get("seed") != cfg["seed"]
-            or Path(old["checkpoint"]).resolve() != Path(cfg["checkpoint"])
-            or old.get("action_selection", asdict(MEAN)) != selection
-            or old.get("env_params") != cfg.get("env_params"))
+    new_identity = evaluation_identity(cfg)
+    old_identity = recorded_identity(old)
+    wanted = {"episodes": cfg.get("episodes") or cfg["suite"]["episodes"], "seed": cfg["seed"],
+              "checkpoint": str(Path(cfg["checkpoint"])), **new_identity}
+    kept = {"episodes": old.get("episodes"), "seed": old.get("seed"),
+            "checkpoint": str(Path(old["checkpoint"]).resolve()), **old_identity}
+    differ = [k for k in wanted if wanted[k] != kept.get(k)]
+    if differ:
+        log.warning("replacing %s: it ran another evaluation (%s)", path,
+                    "; ".join(f"{k}: {kept.get(k)!r} -> {wanted[k]!r}" for k in differ))
+    return bool(differ)
 
 
 # ------------------------------------------------------------------------------------------------ tables

@@ -5,8 +5,9 @@ can settle between them, in front of the box (the stage-1 freezes, README), alth
 rank a detour above standing still. Here the deterministic action is replaced by the best of the mean and
 ``candidates`` − 1 fixed perturbations of it, ``loc + spread · scale · ε_k``, ranked by min(Q1, Q2). The ε_k are
 drawn once from ``seed``, so the policy stays a deterministic function of the observation: results do not
-depend on batching, workers or episode order. ``kind: mean`` (the default) is the plain deterministic policy.
-Not in the thesis; the critic must then run on the robot too.
+depend on workers or episode order, nor on batching beyond the float rounding of batched matrix products
+(which can flip a near tie, as it can move the plain policy's action in the last digit). ``kind: mean`` (the
+default) is the plain deterministic policy. Not in the thesis; the critic must then run on the robot too.
 """
 
 from __future__ import annotations

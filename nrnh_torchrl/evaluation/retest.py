@@ -8,9 +8,11 @@ evaluates every kept checkpoint that has an in-training evaluation on its own tr
 (``suite=trained_env``: evaluate.py's seeds, disjoint from training and from the in-training set), marks the
 checkpoint the in-training evaluations select (highest SR, the later one on a tie), and pools the fresh
 successes of the selected and of the final checkpoints over runs, with Wilson intervals. Writes ``retest.md``
-and ``retest.csv``; each checkpoint's suite result goes to ``<run>/eval/retest/<frames>/`` and is reused (evaluated
-again when the overrides change it, e.g. ``action_selection.kind=critic``: re-test a variant in a folder of
-symlinked runs to keep both).
+and ``retest.csv``; each checkpoint's suite result goes to ``<run>/eval/retest/<frames>/`` and is reused, or
+evaluated again (with a warning naming what differs) when the overrides change the evaluation, e.g.
+``action_selection.kind=critic``. To keep both, re-test the variant in another folder holding, per run, real
+``<run>/`` and ``<run>/checkpoints/`` folders with symlinks to its ``summary.json``, ``.hydra`` and checkpoint
+files (a symlink to a whole run folder is not followed).
 """
 
 from __future__ import annotations

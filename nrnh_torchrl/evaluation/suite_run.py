@@ -21,6 +21,7 @@ from nrnh_torchrl.evaluation.config_eval import EvalTask, run_evaluation_task
 from nrnh_torchrl.evaluation.critic_guided import ActionSelection
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.finetune import WarmUpTask, run_warm_up_task
+from nrnh_torchrl.evaluation.identity import evaluation_identity
 from nrnh_torchrl.evaluation.parallel import map_tasks, resolve_workers
 from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, check_compatible, resolve_checkpoint
 from nrnh_torchrl.evaluation.report import phases, write_report
@@ -80,6 +81,11 @@ def _prepare(cfg: Mapping, out_dir: Path) -> _Prepared:
     for entry in suite.entries:
         check_compatible(ckpt, entry.env)
     train_cfg = ckpt.config
+    selection = ActionSelection.from_cfg(cfg.get("action_selection"))
+    if selection.kind == "critic" and train_cfg["algo"]["name"] != "sac":
+        # here, before any worker starts: a late refusal would discard the suites of a batch already evaluated
+        raise ConfigError(f"action_selection.kind=critic needs a SAC checkpoint (twin critics); {ckpt.path} was "
+                          f"trained with algo={train_cfg['algo']['name']}")
     if int(train_cfg["seed"]) + int(train_cfg["eval"]["seed_offset"]) >= EVAL_SEED_BASE:
         log.warning("training seeds of %s reach %d: they may overlap the evaluation seeds", ckpt.path, EVAL_SEED_BASE)
     out_dir = Path(out_dir)
@@ -101,6 +107,7 @@ def _finish(prep: _Prepared, rows: list[dict], workers: int, wall: float) -> dic
         "episodes": suite.episodes, "workers": workers, "envs_per_worker": prep.tasks[0].envs_per_worker,
         "wall_time_s": wall, "settings": suite.settings, "configurations": rows,
         "action_selection": asdict(prep.tasks[0].selection), "env_params": cfg.get("env_params"),
+        "identity": evaluation_identity(cfg),
     }
     tmp = out_dir / "results.json.tmp"
     tmp.write_text(json.dumps(result, indent=1) + "\n")

@@ -180,8 +180,13 @@ def expand_suite(
         raise ConfigError(f"suite.kind={kind!r} (suite {suite.get('name')!r}) is invalid; allowed: {', '.join(KINDS)}")
     build = _evaluate_suite if kind == "evaluate" else _warm_up_suite
     entries = build(suite, seed, None if only is None else list(only), _plain(env_params))
-    # suite-level settings for the runner and the report (warm-up knobs, stress axes, the thesis's axis summary)
+    return Suite(name=suite["name"], kind=kind, episodes=_episodes(suite, episodes), entries=tuple(entries),
+                 settings=suite_settings(suite))
+
+
+def suite_settings(suite_cfg: Mapping) -> dict:
+    """Suite-level settings for the runner and the report: warm-up knobs, stress axes, the thesis's axis summary."""
+    suite = _plain(suite_cfg)
     settings = {k: v for k, v in suite.items() if k not in ("base", "source", "configurations", "thesis")}
     settings["thesis"] = {k: v for k, v in (suite.get("thesis") or {}).items() if k != "results"}
-    return Suite(name=suite["name"], kind=kind, episodes=_episodes(suite, episodes), entries=tuple(entries),
-                 settings=settings)
+    return settings
