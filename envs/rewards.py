@@ -21,13 +21,13 @@ import numpy as np
 class RewardState:
     """What a reward term may look at after one env step."""
 
-    distance: float = 0.0  # goal distance d_t (m)
+    distance: float = 0.0  # goal distance d_t (m): straight-line, or along the shortest path (goal_metric: path)
     previous_distance: float = 0.0  # d_{t-1}
     action_x: float = 0.0
     action_y: float = 0.0
     velocity_x: float = 0.0
     velocity_y: float = 0.0
-    goal_dir_x: float = 0.0  # unit vector robot → goal (0, 0 at the goal)
+    goal_dir_x: float = 0.0  # unit vector robot → goal, or along the path's first leg (0, 0 at the goal)
     goal_dir_y: float = 0.0
     min_lidar: float = math.inf  # the smallest lidar reading, in the units the agent sees
     step_displacement: float = 0.0  # xy distance moved during this step (m)

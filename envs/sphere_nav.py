@@ -18,6 +18,7 @@ from envs.rewards import RewardState, WeightedReward
 from envs.sim.arena import IDENTITY, ObstaclePool, create_floor, create_marker, create_sphere, create_walls
 from envs.sim.client import TIMESTEP, PhysicsClient
 from envs.sim.lidar import PlanarLidar
+from envs.sim.path_distance import PathDistance
 from envs.sim.sampling import Layout, LayoutSpec, Region, sample_layout, sample_start
 from envs.sim.scene_replay import SceneReplay
 from envs.sim.sim_env import SimEnvMixin
@@ -96,6 +97,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._body_kind = {self._sim.plane: HIT_GROUND, **{w: HIT_WALL for w in walls}}
         self._cylinders: list[int] = []
         self._layout: Layout | None = None
+        self._path: PathDistance | None = None  # goal_metric "path": this episode's shortest paths
+        self._goal_distance = 0.0  # straight-line, whatever the reward's metric
 
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
         low, high = self._observation_layout()
@@ -152,6 +155,9 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
             self._body_kind[body] = HIT_CYLINDER
             self._pool.place(body, xy)
         self._layout = layout
+        if cfg.goal_metric == "path":
+            self._path = PathDistance(self._goal, [b.center for b in layout.boxes],
+                                      [b.half_extents for b in layout.boxes], cfg.robot_radius, cfg.arena_size)
         p.resetBasePositionAndOrientation(
             self._robot, (float(start[0]), float(start[1]), cfg.spawn_z), IDENTITY, physicsClientId=cid
         )
@@ -194,7 +200,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         state.action_x, state.action_y = ax, ay
         state.step_displacement = math.hypot(self._position[0] - old_x, self._position[1] - old_y)
         state.collision = hit != HIT_NONE
-        state.success = not state.collision and state.distance < cfg.success_radius
+        state.success = not state.collision and self._goal_distance < cfg.success_radius
         terminated = state.collision or state.success
         state.timeout = truncated = not terminated and self._steps >= cfg.max_steps
         reward = self._reward(state, self._terms)
@@ -301,8 +307,12 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
             ranges = self._lidar.scan(centre)
         self._position = (px, py)
         self._min_lidar = float(np.minimum.reduce(ranges))
-        state.distance, state.min_lidar = d, self._min_lidar
-        state.velocity_x, state.velocity_y, state.goal_dir_x, state.goal_dir_y = vx, vy, ux, uy
+        self._goal_distance, state.min_lidar = d, self._min_lidar
+        state.velocity_x, state.velocity_y = vx, vy
+        if self._path is None:
+            state.distance, state.goal_dir_x, state.goal_dir_y = d, ux, uy
+        else:
+            state.distance, state.goal_dir_x, state.goal_dir_y = self._path.query(px, py)
         rel, unit, vel = (dx, dy), (ux, uy), (vx, vy)
         if self._goal_frame:
             hx, hy = self._heading
@@ -359,7 +369,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
     def _info(self, hit: int) -> dict[str, Any]:
         state = self._state
         return {
-            "goal_distance": state.distance,
+            "goal_distance": self._goal_distance,
             "min_lidar": self._min_lidar,
             "hit": hit,
             "position": np.array(self._position, dtype=np.float32),

@@ -13,6 +13,8 @@ from typing import Any
 
 # ``frame``: the axes the observation and the action are expressed in (see SphereNavConfig).
 FRAMES = ("world", "goal")
+# ``goal_metric``: the goal distance and direction the reward sees (see SphereNavConfig)
+GOAL_METRICS = ("euclidean", "path")
 OBSERVATION_FEATURES = ("lidar", "lidar_rate", "goal_rel", "goal_dir", "goal_dist", "velocity", "position")
 CURRICULUM_OBSERVATION = ("lidar", "goal_rel", "velocity", "goal_dir", "goal_dist")
 # §3.2.2–3.3.2 order: 24 lidar + goal_rel + position + velocity + goal_dist = 31 dims.
@@ -88,6 +90,11 @@ class SphereNavConfig:
     ``goal_rel`` is (d, 0), ``goal_dir`` is (1, 0), ``position`` stays in world axes, and the action (along,
     across) is turned back to world axes and clipped to [-1, 1] per axis. A scene seen from any bearing then
     looks the same to the policy, so it need not learn each bearing separately.
+
+    ``goal_metric="euclidean"`` (the thesis) gives the reward the straight-line goal distance and direction.
+    ``"path"`` (not in the thesis) gives it the length and first direction of the shortest path round the
+    static boxes (``envs.sim.path_distance``); the observation, success and ``info["goal_distance"]`` stay
+    straight-line.
     """
 
     arena_size: float = 10.0
@@ -119,6 +126,7 @@ class SphereNavConfig:
     lidar_rays: int = 24
     lidar_range: float | None = None
     frame: str = "world"
+    goal_metric: str = "euclidean"
     observation: tuple[str, ...] = CURRICULUM_OBSERVATION
     reward: Mapping[str, Any] | str | None = None
     legacy_ground_contact_collision: bool = False
@@ -180,6 +188,8 @@ class SphereNavConfig:
         set_(self, "observation", _features(self.observation))
         if self.frame not in FRAMES:
             raise _fail("frame", self.frame, f"one of {', '.join(FRAMES)}")
+        if self.goal_metric not in GOAL_METRICS:
+            raise _fail("goal_metric", self.goal_metric, f"one of {', '.join(GOAL_METRICS)}")
         if self.reward is not None and not isinstance(self.reward, str | Mapping):
             raise _fail(
                 "reward", self.reward, "null, a reward variant name, or a mapping term -> {weight, ...}"
