@@ -53,6 +53,10 @@ def test_replay_ends_where_the_evaluated_episode_ended(evaluated):
         assert np.allclose(r["position"], positions[-2][:2], atol=1e-3)
         assert not np.allclose(r["position"], positions[0][:2], atol=1e-3)
     # the numbers at each state: tests/test_critic_guided.py checks them against the twin critics
+    for r in rows:
+        assert r["goal_distance"] == pytest.approx(float(np.hypot(8.0 - r["position"][0], 8.0 - r["position"][1])),
+                                                   abs=1e-3)  # stage 1's goal is (0.8 A, 0.8 A)
+        assert 0.0 < r["clearance"] <= 10.0
     assert [r["at"] for r in rows] == ["start", "end"] * len(ends)
     paths = report(folder, kind, directions=8)
     text = paths["markdown"].read_text()

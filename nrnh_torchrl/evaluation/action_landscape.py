@@ -6,9 +6,10 @@
 Each failed episode of the kind asked for is replayed from its reset seed with the same policy. At its start and
 at its last decision (the state before its final step), min(Q1, Q2) is evaluated over a grid of actions
 (``directions`` headings at 0.25, 0.5 and 1 of full force). Per state: the actor's action and its norm, Q at
-it, the best grid action and its gain over the actor's, and the range of Q over the grid. A flat grid with the
-actor at zero force says that the critics barely tell actions apart there, so SAC's entropy term, largest at
-the squashed Gaussian's centre, decides; a large gain says the actor missed an action the critics prefer.
+it, the best grid action and its gain over the actor's, the range of Q over the grid, the clearance (shortest
+lidar range) and the goal distance. A flat grid with the actor at zero force says that the critics barely tell
+actions apart there, so SAC's entropy term, largest at the squashed Gaussian's centre, decides; a large gain
+says the actor missed an action the critics prefer.
 Writes ``action_landscape.md`` and ``.csv``.
 """
 
@@ -65,8 +66,10 @@ def landscape(critic: CriticGuidedPolicy, act: DirectPolicy, obs: np.ndarray, gr
             "q_range": float(q_grid.max() - q_grid.min())}
 
 
-def _xy(info: Mapping) -> list[float]:
-    return [round(float(v), 4) for v in info["position"]]
+def _where(info: Mapping) -> dict:
+    """Where the state is: position, the clearance (shortest lidar range) and the straight-line goal distance."""
+    return {"position": [round(float(v), 4) for v in info["position"]], "clearance": float(info["min_lidar"]),
+            "goal_distance": float(info["goal_distance"])}
 
 
 def _failed(result: Mapping, failure: str) -> tuple[Mapping, list[Mapping]]:
@@ -108,11 +111,11 @@ def probe(result_dir: Path, failure: str = "freezing_timeout", directions: int =
                 if not isinstance(obs, np.ndarray):
                     raise ConfigError(f"action_landscape needs a flat observation vector; {ckpt.path}'s env "
                                       f"returns {type(obs).__name__}")
-                rows.append({"episode": episode["index"], "at": "start", "position": _xy(info),
+                rows.append({"episode": episode["index"], "at": "start", **_where(info),
                              **landscape(critic, act, obs, grid)})
                 for _ in range(int(episode["length"]) - 1):
                     obs, _, _, _, info = env.step(act(obs))
-                rows.append({"episode": episode["index"], "at": "end", "position": _xy(info),
+                rows.append({"episode": episode["index"], "at": "end", **_where(info),
                              **landscape(critic, act, obs, grid)})
     finally:
         agent.env.close()
@@ -125,10 +128,12 @@ def summary_rows(rows: Sequence[Mapping]) -> list[list[object]]:
     for at in ("start", "end"):
         sel = [r for r in rows if r["at"] == at]
         if sel:
-            med = {k: statistics.median(r[k] for r in sel) for k in ("action_norm", "q_actor", "gain", "q_range")}
+            med = {k: statistics.median(r[k] for r in sel)
+                   for k in ("action_norm", "q_actor", "gain", "q_range", "clearance", "goal_distance")}
             still = sum(r["action_norm"] < 0.05 for r in sel)
             out.append([at, len(sel), f"{still} / {len(sel)}", fmt(med["action_norm"], 2), fmt(med["q_actor"], 1),
-                        fmt(med["q_range"], 2), fmt(med["gain"], 2)])
+                        fmt(med["q_range"], 2), fmt(med["gain"], 2), fmt(med["clearance"], 2),
+                        fmt(med["goal_distance"], 2)])
     return out
 
 
@@ -138,9 +143,11 @@ def report(result_dir: Path, failure: str = "freezing_timeout", directions: int 
     if not rows:
         raise ConfigError(f"{result_dir}: no episode failed as {failure!r}")
     header = ["state", "episodes", "actor force < 0.05", "actor force, median", "Q at the actor's action, median",
-              "Q range over the grid, median", "best grid action's gain, median"]
+              "Q range over the grid, median", "best grid action's gain, median", "clearance (m), median",
+              "goal distance (m), median"]
     detail = [[r["episode"], r["at"], fmt(r["action_norm"], 2), fmt(r["q_actor"], 2), fmt(r["q_best"], 2),
-               r["best_action"], fmt(r["gain"], 2), fmt(r["q_range"], 2)] for r in rows]
+               r["best_action"], fmt(r["gain"], 2), fmt(r["q_range"], 2), fmt(r["clearance"], 2),
+               fmt(r["goal_distance"], 2)] for r in rows]
     text = "\n".join([f"# Action landscape of the {failure} episodes of `{result_dir}`", "",
                       f"min(Q1, Q2) over {directions * len(MAGNITUDES)} grid actions ({directions} headings at "
                       f"{', '.join(map(str, MAGNITUDES))} of full force), at each episode's start and last "
@@ -148,7 +155,7 @@ def report(result_dir: Path, failure: str = "freezing_timeout", directions: int 
                       f"({actions_line(json.loads((Path(result_dir) / 'results.json').read_text()))}).", "",
                       *md_table(header, summary_rows(rows)), "",
                       *md_table(["episode", "state", "actor force", "Q actor", "Q best", "best action", "gain",
-                                 "Q range"], detail), ""])
+                                 "Q range", "clearance", "goal distance"], detail), ""])
     flat = [{**r, "best_action": " ".join(map(str, r["best_action"])), "position": " ".join(map(str, r["position"]))}
             for r in rows]
     return write_md_csv(Path(out_dir) if out_dir is not None else Path(result_dir), "action_landscape", text, flat)
