@@ -19,6 +19,7 @@ from envs.sim.arena import IDENTITY, ObstaclePool, create_floor, create_marker, 
 from envs.sim.client import TIMESTEP, PhysicsClient
 from envs.sim.lidar import PlanarLidar
 from envs.sim.path_distance import PathDistance
+from envs.sim.safe_path_field import SafePathField
 from envs.sim.sampling import Layout, LayoutSpec, Region, sample_layout, sample_start
 from envs.sim.scene_replay import SceneReplay
 from envs.sim.sim_env import SimEnvMixin
@@ -97,7 +98,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._body_kind = {self._sim.plane: HIT_GROUND, **{w: HIT_WALL for w in walls}}
         self._cylinders: list[int] = []
         self._layout: Layout | None = None
-        self._path: PathDistance | None = None  # goal_metric "path": this episode's shortest paths
+        # goal_metric "path" / "safe_path": this episode's shortest / clearance-weighted paths
+        self._path: PathDistance | SafePathField | None = None
         self._goal_distance = 0.0  # straight-line, whatever the reward's metric
 
         self.action_space = gym.spaces.Box(-1.0, 1.0, shape=(2,), dtype=np.float32)
@@ -155,9 +157,12 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
             self._body_kind[body] = HIT_CYLINDER
             self._pool.place(body, xy)
         self._layout = layout
+        centers, half = [b.center for b in layout.boxes], [b.half_extents for b in layout.boxes]
         if cfg.goal_metric == "path":
-            self._path = PathDistance(self._goal, [b.center for b in layout.boxes],
-                                      [b.half_extents for b in layout.boxes], cfg.robot_radius, cfg.arena_size)
+            self._path = PathDistance(self._goal, centers, half, cfg.robot_radius, cfg.arena_size)
+        elif cfg.goal_metric == "safe_path":
+            self._path = SafePathField(self._goal, centers, half, cfg.robot_radius, cfg.arena_size,
+                                       cfg.path_margin, cfg.path_cost)
         p.resetBasePositionAndOrientation(
             self._robot, (float(start[0]), float(start[1]), cfg.spawn_z), IDENTITY, physicsClientId=cid
         )

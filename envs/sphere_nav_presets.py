@@ -14,7 +14,7 @@ from typing import Any
 # ``frame``: the axes the observation and the action are expressed in (see SphereNavConfig).
 FRAMES = ("world", "goal")
 # ``goal_metric``: the goal distance and direction the reward sees (see SphereNavConfig)
-GOAL_METRICS = ("euclidean", "path")
+GOAL_METRICS = ("euclidean", "path", "safe_path")
 OBSERVATION_FEATURES = ("lidar", "lidar_rate", "goal_rel", "goal_dir", "goal_dist", "velocity", "position")
 CURRICULUM_OBSERVATION = ("lidar", "goal_rel", "velocity", "goal_dir", "goal_dist")
 # §3.2.2–3.3.2 order: 24 lidar + goal_rel + position + velocity + goal_dist = 31 dims.
@@ -93,8 +93,10 @@ class SphereNavConfig:
 
     ``goal_metric="euclidean"`` (the thesis) gives the reward the straight-line goal distance and direction.
     ``"path"`` (not in the thesis) gives it the length and first direction of the shortest path round the
-    static boxes (``envs.sim.path_distance``); the observation, success and ``info["goal_distance"]`` stay
-    straight-line.
+    static boxes (``envs.sim.path_distance``); ``"safe_path"`` (not in the thesis) the cost and steepest-descent
+    direction of the cheapest way to the goal when a metre within ``path_margin`` of a box or wall costs up to
+    ``1 + path_cost`` (``envs.sim.safe_path_field``). With either, the observation, success and
+    ``info["goal_distance"]`` stay straight-line.
     """
 
     arena_size: float = 10.0
@@ -127,6 +129,8 @@ class SphereNavConfig:
     lidar_range: float | None = None
     frame: str = "world"
     goal_metric: str = "euclidean"
+    path_margin: float = 0.9
+    path_cost: float = 4.0
     observation: tuple[str, ...] = CURRICULUM_OBSERVATION
     reward: Mapping[str, Any] | str | None = None
     legacy_ground_contact_collision: bool = False
@@ -150,6 +154,8 @@ class SphereNavConfig:
             "force_scale",
             "lateral_friction",
             "start_low",
+            "path_margin",
+            "path_cost",
         ):
             set_(self, name, _real(name, getattr(self, name), 0.0))
         for name in ("success_radius", "robot_radius", "robot_mass"):
