@@ -81,11 +81,16 @@ class SafePathField:
         self._finite = np.isfinite(self.u)
 
     def _nearest_finite(self, x: float, y: float) -> tuple[float, float, float]:
-        """(value, node x, node y) of the reachable node nearest (x, y) plus the straight step to it."""
+        """(value plus the straight step, node x, node y) of the cheapest reachable node next to (x, y).
+
+        Only nodes within two spacings of the nearest reachable one count, so the step never cuts through
+        an obstacle to a cheaper node beyond it.
+        """
         fi, fj = np.nonzero(self._finite)
         nx, ny = fi * self.spacing, fj * self.spacing
         step = np.hypot(nx - x, ny - y)
-        k = int(np.argmin(self.u[fi, fj] + step))
+        near = step <= step.min() + 2.0 * self.spacing
+        k = int(np.argmin(np.where(near, self.u[fi, fj] + step, np.inf)))
         return float(self.u[fi[k], fj[k]] + step[k]), float(nx[k]), float(ny[k])
 
     def query(self, x: float, y: float) -> tuple[float, float, float]:
@@ -93,8 +98,8 @@ class SafePathField:
 
         Inside one grid cell the value is bilinear in the four corner values. Where a corner is unreachable
         (within a radius of an obstacle, so the robot touches it), the value is that of the cheapest reachable
-        node plus the straight step to it, and the direction points at that node. Where no node is reachable
-        it falls back to the straight line to the goal.
+        node next to the point plus the straight step to it, and the direction points at that node. Where no
+        node is reachable it falls back to the straight line to the goal.
         """
         h, top = self.spacing, self.n - 2
         fx, fy = x / h, y / h

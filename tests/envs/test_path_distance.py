@@ -63,8 +63,9 @@ def test_a_point_touching_a_grown_box_steps_out_of_it_first():
     assert math.hypot(ux, uy) == pytest.approx(1.0)
 
 
-def test_env_path_metric_changes_the_reward_only():
-    path, line = SphereNavEnv(stage=1, goal_metric="path"), SphereNavEnv(stage=1)
+@pytest.mark.parametrize("metric", ["path", "safe_path"])
+def test_env_path_metric_changes_the_reward_only(metric):
+    path, line = SphereNavEnv(stage=1, goal_metric=metric), SphereNavEnv(stage=1)
     try:
         longer = differ = 0
         for seed in range(30):
@@ -83,5 +84,10 @@ def test_env_path_metric_changes_the_reward_only():
     finally:
         path.close()
         line.close()
-    with pytest.raises(ValueError, match="goal_metric='geodesic' is invalid; allowed: one of euclidean, path"):
+
+def test_an_unknown_goal_metric_or_a_negative_path_cost_is_refused():
+    allowed = "allowed: one of euclidean, path, safe_path"
+    with pytest.raises(ValueError, match=f"goal_metric='geodesic' is invalid; {allowed}"):
         SphereNavEnv(stage=1, goal_metric="geodesic")
+    with pytest.raises(ValueError, match="path_cost=-1.0 is invalid"):
+        SphereNavEnv(stage=1, goal_metric="safe_path", path_cost=-1.0)
