@@ -7,13 +7,11 @@ modules, sum rewards, and normalise observations with running statistics saved i
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping
 from typing import Any
 
 import gymnasium as gym
 import torch
-from omegaconf import DictConfig, OmegaConf
 from torchrl.envs import (
     Compose,
     DoubleToFloat,
@@ -30,6 +28,7 @@ from torchrl.envs.transforms import VecNormV2
 import envs as _registered_envs  # noqa: F401  (registers our gymnasium ids)
 from nrnh_torchrl.errors import ConfigError
 from nrnh_torchrl.info_reader import NumpyInfoReader, info_spec_from_sample
+from nrnh_torchrl.plain import plain
 from nrnh_torchrl.running_norm import LeanVecNorm
 
 OBS_KEY = "observation"
@@ -55,19 +54,14 @@ def raw_replay(obs_norm: Mapping | None) -> bool:
     return mode == "raw"
 
 
-def _plain(cfg: Any) -> Any:
-    if isinstance(cfg, DictConfig):
-        return OmegaConf.to_container(cfg, resolve=True)
-    return cfg
-
 
 def reward_terms(reward_cfg: Mapping) -> dict[str, Any]:
     """The reward's terms with those named by ``reward.ablate`` (a name or a list) at weight 0.
 
     One sweep can then remove each term in turn: ``-m reward.ablate=null,progress,safety seed=1,2,3``.
     """
-    terms = copy.deepcopy(_plain(reward_cfg["terms"]))
-    ablate = _plain(reward_cfg.get("ablate"))
+    terms = plain(reward_cfg["terms"])
+    ablate = plain(reward_cfg.get("ablate"))
     names = [] if ablate is None else [ablate] if isinstance(ablate, str) else list(ablate)
     for name in names:
         if name not in terms:
@@ -79,7 +73,7 @@ def reward_terms(reward_cfg: Mapping) -> dict[str, Any]:
 
 def gym_kwargs(env_cfg: Mapping, reward_cfg: Mapping | None) -> dict[str, Any]:
     """Keyword arguments for ``gymnasium.make``: the env params, plus ``reward`` terms for our envs."""
-    kwargs = dict(_plain(env_cfg.get("params")) or {})
+    kwargs = dict(plain(env_cfg.get("params")) or {})
     if env_cfg.get("accepts_reward", True) and reward_cfg is not None and reward_cfg.get("terms") is not None:
         kwargs["reward"] = reward_terms(reward_cfg)
     return kwargs

@@ -82,12 +82,19 @@ def _failed(result: Mapping, failure: str) -> tuple[Mapping, list[Mapping]]:
     return config, [e for e in config["episodes"] if e["failure"] == failure]
 
 
-def probe(result_dir: Path, failure: str = "freezing_timeout", directions: int = 32) -> list[dict]:
-    """One row per (failed episode, start or end) of the evaluation in ``result_dir``."""
+def _load(result_dir: Path) -> dict:
     path = Path(result_dir) / "results.json"
     if not path.is_file():
         raise ConfigError(f"{result_dir} has no results.json; run evaluate.py suite=trained_env there first")
-    result = json.loads(path.read_text())
+    return json.loads(path.read_text())
+
+
+def probe(result_dir: Path, failure: str = "freezing_timeout", directions: int = 32) -> list[dict]:
+    """One row per (failed episode, start or end) of the evaluation in ``result_dir``."""
+    return _probe(_load(result_dir), failure, directions)
+
+
+def _probe(result: Mapping, failure: str, directions: int) -> list[dict]:
     config, episodes = _failed(result, failure)
     grid = action_grid(directions)
     ckpt = resolve_checkpoint(result["checkpoint"])
@@ -139,7 +146,8 @@ def summary_rows(rows: Sequence[Mapping]) -> list[list[object]]:
 
 def report(result_dir: Path, failure: str = "freezing_timeout", directions: int = 32,
            out_dir: Path | None = None) -> dict[str, Path]:
-    rows = probe(result_dir, failure, directions)
+    result = _load(result_dir)
+    rows = _probe(result, failure, directions)
     if not rows:
         raise ConfigError(f"{result_dir}: no episode failed as {failure!r}")
     header = ["state", "episodes", "actor force < 0.05", "actor force, median", "Q at the actor's action, median",
@@ -152,7 +160,7 @@ def report(result_dir: Path, failure: str = "freezing_timeout", directions: int 
                       f"min(Q1, Q2) over {directions * len(MAGNITUDES)} grid actions ({directions} headings at "
                       f"{', '.join(map(str, MAGNITUDES))} of full force), at each episode's start and last "
                       f"decision. The actor's action is the one the evaluated policy took "
-                      f"({actions_line(json.loads((Path(result_dir) / 'results.json').read_text()))}).", "",
+                      f"({actions_line(result)}).", "",
                       *md_table(header, summary_rows(rows)), "",
                       *md_table(["episode", "state", "actor force", "Q actor", "Q best", "best action", "gain",
                                  "Q range", "clearance", "goal distance"], detail), ""])

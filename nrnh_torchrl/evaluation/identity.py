@@ -16,7 +16,8 @@ from typing import Any
 
 from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection
 from nrnh_torchrl.evaluation.failures import FailureRules
-from nrnh_torchrl.evaluation.suites import _plain, suite_settings
+from nrnh_torchrl.evaluation.suites import suite_settings
+from nrnh_torchrl.plain import plain
 
 
 def _selection(recorded: Mapping) -> dict:
@@ -38,7 +39,7 @@ def evaluation_identity(cfg: Mapping) -> dict:
     only = cfg.get("only")
     return _json({
         "action_selection": _selection(asdict(ActionSelection.from_cfg(cfg.get("action_selection")))),
-        "env_params": _plain(cfg.get("env_params")),
+        "env_params": plain(cfg.get("env_params")),
         "failures": asdict(FailureRules.from_cfg(cfg.get("failures"))),
         "only": None if only is None else list(only),
         "suite": _settings(suite_settings(cfg["suite"])),

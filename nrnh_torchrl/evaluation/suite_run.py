@@ -35,14 +35,14 @@ WARM_UP_KEYS = ("gradient_steps", "replay_start", "fill_frames", "utd_ratio", "f
                 "fast_losses")
 
 
-def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path) -> list:
+def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path, selection: ActionSelection) -> list:
     rules = FailureRules.from_cfg(cfg.get("failures"))
     batch = cfg.get("envs_per_worker", 8)
     if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
         raise ConfigError(f"envs_per_worker={batch!r} is invalid; allowed: an integer >= 1")
     common = dict(checkpoint=checkpoint, episodes=suite.episodes, out_dir=str(out_dir), rules=rules,
                   save_trajectories=bool(cfg.get("trajectories", True)), envs_per_worker=batch,
-                  selection=ActionSelection.from_cfg(cfg.get("action_selection")))
+                  selection=selection)
     if suite.kind == "warm_up":
         settings = {k: suite.settings.get(k) for k in WARM_UP_KEYS}
         return [WarmUpTask(entry=e, settings=settings, **common) for e in suite.entries]
@@ -90,7 +90,7 @@ def _prepare(cfg: Mapping, out_dir: Path) -> _Prepared:
         log.warning("training seeds of %s reach %d: they may overlap the evaluation seeds", ckpt.path, EVAL_SEED_BASE)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    return _Prepared(cfg, suite, ckpt, _tasks(suite, cfg, str(ckpt.path.resolve()), out_dir), out_dir)
+    return _Prepared(cfg, suite, ckpt, _tasks(suite, cfg, str(ckpt.path.resolve()), out_dir, selection), out_dir)
 
 
 def run_task(task: EvalTask | WarmUpTask) -> dict:

@@ -19,11 +19,9 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
-
-from omegaconf import DictConfig, OmegaConf
 
 from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.plain import plain
 
 EVAL_SEED_BASE = 1_000_000_000
 MAX_BASE_SEED = 100_000
@@ -68,9 +66,6 @@ class Suite:
     entries: tuple[SuiteEntry, ...]
     settings: dict
 
-
-def _plain(cfg: Any) -> Any:
-    return OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else copy.deepcopy(cfg)
 
 
 def entry_env(base: Mapping, entry_id: str, params: Mapping, extra: Mapping | None = None) -> dict:
@@ -172,21 +167,21 @@ def expand_suite(
 
     ``suite.base: checkpoint`` means the env the checkpoint was trained on (``checkpoint_env``).
     """
-    suite = _plain(suite_cfg)
+    suite = plain(suite_cfg)
     if suite.get("base") == "checkpoint" and checkpoint_env is not None:
-        suite["base"] = _plain(checkpoint_env)
+        suite["base"] = plain(checkpoint_env)
     kind = suite.get("kind")
     if kind not in KINDS:
         raise ConfigError(f"suite.kind={kind!r} (suite {suite.get('name')!r}) is invalid; allowed: {', '.join(KINDS)}")
     build = _evaluate_suite if kind == "evaluate" else _warm_up_suite
-    entries = build(suite, seed, None if only is None else list(only), _plain(env_params))
+    entries = build(suite, seed, None if only is None else list(only), plain(env_params))
     return Suite(name=suite["name"], kind=kind, episodes=_episodes(suite, episodes), entries=tuple(entries),
                  settings=suite_settings(suite))
 
 
 def suite_settings(suite_cfg: Mapping) -> dict:
     """Suite-level settings for the runner and the report: warm-up knobs, stress axes, the thesis's axis summary."""
-    suite = _plain(suite_cfg)
+    suite = plain(suite_cfg)
     settings = {k: v for k, v in suite.items() if k not in ("base", "source", "configurations", "thesis")}
     settings["thesis"] = {k: v for k, v in (suite.get("thesis") or {}).items() if k != "results"}
     return settings
