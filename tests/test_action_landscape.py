@@ -3,12 +3,14 @@
 import json
 
 import numpy as np
+import pybullet as p
 import pytest
 import torch
 from omegaconf import OmegaConf
 
+from envs.sphere_nav import SphereNavEnv
 from nrnh_torchrl.errors import ConfigError
-from nrnh_torchrl.evaluation.action_landscape import action_grid, main, probe, report
+from nrnh_torchrl.evaluation.action_landscape import action_grid, cylinder_clearance, main, probe, report
 from nrnh_torchrl.evaluation.suite_run import run_suite
 from nrnh_torchrl.evaluation.trajectories import load_trajectories
 from nrnh_torchrl.pipeline import run
@@ -57,11 +59,34 @@ def test_replay_ends_where_the_evaluated_episode_ended(evaluated):
         assert r["goal_distance"] == pytest.approx(float(np.hypot(8.0 - r["position"][0], 8.0 - r["position"][1])),
                                                    abs=1e-3)  # stage 1's goal is (0.8 A, 0.8 A)
         assert 0.0 < r["clearance"] <= 10.0
+        assert r["cylinder_clearance"] is not None  # stage 1 has one moving cylinder
     assert [r["at"] for r in rows] == ["start", "end"] * len(ends)
     paths = report(folder, kind, directions=8)
     text = paths["markdown"].read_text()
     assert f"# Action landscape of the {kind} episodes" in text
     assert "The actor's action is the one the evaluated policy took (deterministic actions)" in text
+    assert "moving-cylinder clearance (m), median" in text
+
+
+def test_cylinder_clearance_is_measured_to_the_cylinder_where_pybullet_has_it():
+    env = SphereNavEnv(stage=1)
+    try:
+        _, info = env.reset(seed=4)
+        for _ in range(30):
+            _, _, done, cut, info = env.step(np.array([0.3, -0.2], dtype=np.float32))
+            assert not (done or cut)
+        (body,), (cylinder,) = env.cylinder_bodies, env.layout.cylinders
+        x, y, _ = p.getBasePositionAndOrientation(body, physicsClientId=env._sim.id)[0]
+        expected = float(np.hypot(x - info["position"][0], y - info["position"][1])) - cylinder.radius
+        assert cylinder_clearance(env, info["position"]) == pytest.approx(expected, abs=1e-6)
+    finally:
+        env.close()
+    still = SphereNavEnv(stage=1, n_dynamic=0)
+    try:
+        _, info = still.reset(seed=4)
+        assert cylinder_clearance(still, info["position"]) is None
+    finally:
+        still.close()
 
 
 def test_bad_input_is_named(evaluated, tmp_path, capsys):

@@ -22,6 +22,7 @@ import statistics
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -66,10 +67,25 @@ def landscape(critic: CriticGuidedPolicy, act: DirectPolicy, obs: np.ndarray, gr
             "q_range": float(q_grid.max() - q_grid.min())}
 
 
-def _where(info: Mapping) -> dict:
-    """Where the state is: position, the clearance (shortest lidar range) and the straight-line goal distance."""
+def cylinder_clearance(env: Any, position: Sequence[float]) -> float | None:
+    """Distance from the robot's centre to the nearest moving cylinder's surface now; None without cylinders.
+
+    Comparable with the lidar clearance (also centre to surface): where the two agree, the nearest obstacle is
+    a moving cylinder, which tells a robot waiting for it from one stuck in front of a box.
+    """
+    layout = env.layout
+    if layout is None or not layout.cylinders:
+        return None
+    xy = np.asarray(layout.motion.positions(), dtype=np.float64)
+    radii = np.array([c.radius for c in layout.cylinders])
+    return float((np.hypot(*(xy - np.asarray(position, dtype=np.float64)).T) - radii).min())
+
+
+def _where(info: Mapping, env: Any) -> dict:
+    """Where the state is: position, clearance (shortest lidar range), goal distance, moving-cylinder clearance."""
     return {"position": [round(float(v), 4) for v in info["position"]], "clearance": float(info["min_lidar"]),
-            "goal_distance": float(info["goal_distance"])}
+            "goal_distance": float(info["goal_distance"]),
+            "cylinder_clearance": cylinder_clearance(env, info["position"])}
 
 
 def _failed(result: Mapping, failure: str) -> tuple[Mapping, list[Mapping]]:
@@ -118,15 +134,21 @@ def _probe(result: Mapping, failure: str, directions: int) -> list[dict]:
                 if not isinstance(obs, np.ndarray):
                     raise ConfigError(f"action_landscape needs a flat observation vector; {ckpt.path}'s env "
                                       f"returns {type(obs).__name__}")
-                rows.append({"episode": episode["index"], "at": "start", **_where(info),
+                rows.append({"episode": episode["index"], "at": "start", **_where(info, env),
                              **landscape(critic, act, obs, grid)})
                 for _ in range(int(episode["length"]) - 1):
                     obs, _, _, _, info = env.step(act(obs))
-                rows.append({"episode": episode["index"], "at": "end", **_where(info),
+                rows.append({"episode": episode["index"], "at": "end", **_where(info, env),
                              **landscape(critic, act, obs, grid)})
     finally:
         agent.env.close()
     return rows
+
+
+def _nearest_is_cylinder(row: Mapping) -> bool:
+    """Whether the shortest lidar range is (within 5 cm) the moving cylinder's."""
+    gap = row.get("cylinder_clearance")
+    return gap is not None and gap <= row["clearance"] + 0.05
 
 
 def summary_rows(rows: Sequence[Mapping]) -> list[list[object]]:
@@ -138,9 +160,12 @@ def summary_rows(rows: Sequence[Mapping]) -> list[list[object]]:
             med = {k: statistics.median(r[k] for r in sel)
                    for k in ("action_norm", "q_actor", "gain", "q_range", "clearance", "goal_distance")}
             still = sum(r["action_norm"] < 0.05 for r in sel)
+            gaps = [r["cylinder_clearance"] for r in sel if r.get("cylinder_clearance") is not None]
+            by_cylinder = sum(_nearest_is_cylinder(r) for r in sel)
             out.append([at, len(sel), f"{still} / {len(sel)}", fmt(med["action_norm"], 2), fmt(med["q_actor"], 1),
                         fmt(med["q_range"], 2), fmt(med["gain"], 2), fmt(med["clearance"], 2),
-                        fmt(med["goal_distance"], 2)])
+                        fmt(med["goal_distance"], 2), fmt(statistics.median(gaps), 2) if gaps else "–",
+                        f"{by_cylinder} / {len(sel)}"])
     return out
 
 
@@ -152,10 +177,10 @@ def report(result_dir: Path, failure: str = "freezing_timeout", directions: int 
         raise ConfigError(f"{result_dir}: no episode failed as {failure!r}")
     header = ["state", "episodes", "actor force < 0.05", "actor force, median", "Q at the actor's action, median",
               "Q range over the grid, median", "best grid action's gain, median", "clearance (m), median",
-              "goal distance (m), median"]
+              "goal distance (m), median", "moving-cylinder clearance (m), median", "nearest is the cylinder"]
     detail = [[r["episode"], r["at"], fmt(r["action_norm"], 2), fmt(r["q_actor"], 2), fmt(r["q_best"], 2),
                r["best_action"], fmt(r["gain"], 2), fmt(r["q_range"], 2), fmt(r["clearance"], 2),
-               fmt(r["goal_distance"], 2)] for r in rows]
+               fmt(r["goal_distance"], 2), fmt(r.get("cylinder_clearance"), 2)] for r in rows]
     text = "\n".join([f"# Action landscape of the {failure} episodes of `{result_dir}`", "",
                       f"min(Q1, Q2) over {directions * len(MAGNITUDES)} grid actions ({directions} headings at "
                       f"{', '.join(map(str, MAGNITUDES))} of full force), at each episode's start and last "
@@ -163,7 +188,7 @@ def report(result_dir: Path, failure: str = "freezing_timeout", directions: int 
                       f"({actions_line(result)}).", "",
                       *md_table(header, summary_rows(rows)), "",
                       *md_table(["episode", "state", "actor force", "Q actor", "Q best", "best action", "gain",
-                                 "Q range", "clearance", "goal distance"], detail), ""])
+                                 "Q range", "clearance", "goal distance", "cylinder clearance"], detail), ""])
     flat = [{**r, "best_action": " ".join(map(str, r["best_action"])), "position": " ".join(map(str, r["position"]))}
             for r in rows]
     return write_md_csv(Path(out_dir) if out_dir is not None else Path(result_dir), "action_landscape", text, flat)
