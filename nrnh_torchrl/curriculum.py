@@ -235,6 +235,9 @@ class Curriculum:
         if self.cur["carry"]["replay"] and state.get("replay") is not None:
             replay = make_replay(self.plain["algo"])
             replay.load_state_dict(expand_replay_state(state["replay"], replay.storage.max_size))
+        elif self.cur["carry"]["replay"]:
+            log.warning("curriculum.carry.replay=true, but %s holds no replay buffer (it was written with "
+                        "train.save_replay_buffer=false): the stage starts with an empty one", path)
         return norm_state, replay
 
     def _stage_phase(self, k: int, stage: str, parts: AlgorithmParts, logger: object, replay: object,

@@ -172,7 +172,7 @@ def test_resume_between_stages_carries_the_saved_replay(tmp_path, monkeypatch, s
     assert resumed["stages"]["stage2"]["frames"] == 800
 
 
-def test_fork_from_a_finished_stage(tmp_path, monkeypatch, stage_probe):
+def test_fork_from_a_finished_stage(tmp_path, monkeypatch, stage_probe, caplog):
     first, fork = tmp_path / "first", tmp_path / "fork"
     run_curriculum(first, ["curriculum.order=[stage1]"], monkeypatch)
     s1_end = stage_probe[0]["end"]
@@ -186,6 +186,9 @@ def test_fork_from_a_finished_stage(tmp_path, monkeypatch, stage_probe):
     assert s2["start"]["log_alpha"] == pytest.approx(0.0) != s1_end["log_alpha"]
     # handed over as at a stage boundary: no random-action frames, an update per frame from the start
     assert s2["end"]["updates"] - s2["start"]["updates"] == 800
+    # the replay cannot carry from a checkpoint that holds none, and the log says so
+    assert s2["start"]["replay"] == 0
+    assert "holds no replay buffer (it was written with train.save_replay_buffer=false)" in caplog.text
     with pytest.raises(CheckpointError, match="no such checkpoint file or stage folder"):
         run_curriculum(tmp_path / "bad", ["curriculum.order=[stage2]", f"curriculum.start_from={tmp_path / 'x'}"],
                        monkeypatch)
