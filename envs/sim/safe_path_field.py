@@ -20,7 +20,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
-SPACING = 0.1  # m between grid nodes
+SPACING = 0.1  # m between grid nodes, in arenas up to MAX_CELLS * SPACING wide
+# larger arenas get a coarser grid, as the sweeps cost ~ cells³: 0.25 m in stage 6's 50 m arena (~0.3 s a reset,
+# against ~5 s at 0.1 m), where gaps under about two spacings may close
+MAX_CELLS = 200
 SEED_RADIUS = 2.5  # nodes within this many spacings of the goal start at their exact cost, not from the sweeps
 
 
@@ -64,10 +67,11 @@ class SafePathField:
     """Clearance-weighted goal distance for a disc of ``radius`` among axis-aligned boxes in [0, arena]²."""
 
     def __init__(self, goal: Sequence[float], centers: np.ndarray, half_extents: np.ndarray, radius: float,
-                 arena_size: float, margin: float, cost: float, spacing: float = SPACING) -> None:
+                 arena_size: float, margin: float, cost: float, spacing: float | None = None) -> None:
         centers = np.asarray(centers, dtype=np.float64).reshape(-1, 2)
         half = np.asarray(half_extents, dtype=np.float64).reshape(-1, 2)
-        n = int(math.ceil(arena_size / spacing)) + 1
+        spacing = max(SPACING, arena_size / MAX_CELLS) if spacing is None else spacing
+        n = int(math.ceil(arena_size / spacing - 1e-9)) + 1
         self.spacing, self.n = arena_size / (n - 1), n
         xs = np.linspace(0.0, arena_size, n)
         near = clearance(xs, centers, half, arena_size)

@@ -72,3 +72,10 @@ def test_a_point_touching_an_obstacle_steps_to_the_cheapest_reachable_node():
     grid = field(margin=0.9)
     d, ux, uy = grid.query(3.35, 4.5)  # 0.15 m from the box's west face: closer than the radius
     assert math.isfinite(d) and math.hypot(ux, uy) == pytest.approx(1.0) and ux < 0.0
+
+
+def test_a_large_arena_gets_a_coarser_grid_and_the_same_distances():
+    big = SafePathField((40.0, 40.0), NONE, NONE, R, 50.0, 0.0, 4.0)
+    assert (big.n, big.spacing) == (201, 0.25)
+    assert big.query(5.0, 5.0)[0] == pytest.approx(math.hypot(35.0, 35.0), rel=0.05)
+    assert field(NONE, NONE).spacing == 0.1
