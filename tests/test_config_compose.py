@@ -96,3 +96,10 @@ def test_each_env_brings_its_intended_reward_unless_one_is_chosen(env):
 def test_term_override_applies_to_the_env_default_reward():
     cfg = compose_cfg(["env=spherenav_stage1", "reward.terms.safety.weight=0"])
     assert cfg.reward.name == "spherenav_curriculum" and cfg.reward.terms.safety.weight == 0
+
+
+@pytest.mark.parametrize("env", [n for n in options("env") if n.startswith("spherenav_")])
+def test_spherenav_goal_metric_is_a_plain_override(env):
+    # listed in every SphereNav env config, so no '+' is needed on the command line
+    cfg = compose_cfg([f"env={env}", "env.params.goal_metric=safe_path", "env.params.path_cost=2.0"])
+    assert (cfg.env.params.goal_metric, cfg.env.params.path_margin, cfg.env.params.path_cost) == ("safe_path", 0.9, 2.0)

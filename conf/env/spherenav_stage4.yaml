@@ -21,6 +21,11 @@ params:
   lidar_range: null
   # world: the thesis's world axes; goal: observation and action turned so +x points at the goal (not in the thesis)
   frame: world
+  # the reward's goal distance (not in the thesis): euclidean | path (shortest path round the boxes) |
+  # safe_path (a metre within path_margin m of a box or wall costs up to 1 + path_cost)
+  goal_metric: euclidean
+  path_margin: 0.9
+  path_cost: 4.0
   legacy_ground_contact_collision: false
   legacy_lidar_fraction: false
   force_shield: false

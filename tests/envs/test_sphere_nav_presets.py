@@ -35,7 +35,7 @@ def test_yaml_matches_python(name):
     # the YAML lists every preset value, plus a few SphereNavConfig defaults a user is likely to override
     defaults = {f.name: f.default for f in fields(SphereNavConfig)}
     listed_defaults = {k: v for k, v in params.items() if k not in PRESETS[name]}
-    assert set(listed_defaults) <= {"lidar_rays", "lidar_range", "frame"}
+    assert set(listed_defaults) <= {"lidar_rays", "lidar_range", "frame", "goal_metric", "path_margin", "path_cost"}
     assert listed_defaults == {k: as_yaml(defaults[k]) for k in listed_defaults}
     assert {k: v for k, v in params.items() if k in PRESETS[name]} == {k: as_yaml(v) for k, v in PRESETS[name].items()}
     # Built from the YAML params (lists, as OmegaConf hands them over) == built from the preset name.
