@@ -54,7 +54,6 @@ def raw_replay(obs_norm: Mapping | None) -> bool:
     return mode == "raw"
 
 
-
 def reward_terms(reward_cfg: Mapping) -> dict[str, Any]:
     """The reward's terms with those named by ``reward.ablate`` (a name or a list) at weight 0.
 
