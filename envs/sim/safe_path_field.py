@@ -24,12 +24,13 @@ SPACING = 0.1  # m between grid nodes, in arenas up to MAX_CELLS * SPACING wide
 # larger arenas get a coarser grid, as the sweeps cost ~ cells³: 0.25 m in stage 6's 50 m arena (~0.3 s a reset,
 # against ~5 s at 0.1 m), where gaps under about two spacings may close
 MAX_CELLS = 200
+WINDOW = 4  # nodes each side of a query point that the nearest-reachable-node search looks at first
 SEED_RADIUS = 2.5  # nodes within this many spacings of the goal start at their exact cost, not from the sweeps
 
 
-def clearance(xs: np.ndarray, centers: np.ndarray, half_extents: np.ndarray, arena_size: float) -> np.ndarray:
-    """[n, n] distance from each grid node (xs[i], xs[j]) to the nearest wall or box surface (0 inside a box)."""
-    x, y = np.meshgrid(xs, xs, indexing="ij")
+def clearance(x: np.ndarray, y: np.ndarray, centers: np.ndarray, half_extents: np.ndarray,
+              arena_size: float) -> np.ndarray:
+    """Distance from each point (x[k], y[k]) to the nearest wall or box surface (0 inside a box)."""
     near = np.minimum(np.minimum(x, arena_size - x), np.minimum(y, arena_size - y))
     for (cx, cy), (hx, hy) in zip(centers, half_extents):
         dx = np.maximum(np.abs(x - cx) - hx, 0.0)
@@ -85,10 +86,10 @@ class SafePathField:
         n = int(math.ceil(arena_size / spacing - 1e-9)) + 1
         self.spacing, self.n = arena_size / (n - 1), n
         xs = np.linspace(0.0, arena_size, n)
-        near = clearance(xs, centers, half, arena_size)
+        gx, gy = np.meshgrid(xs, xs, indexing="ij")
+        near = clearance(gx, gy, centers, half, arena_size)
         inside = np.clip((margin - near) / margin, 0.0, 1.0) if margin > 0.0 else np.zeros_like(near)
         self.cost = np.where(near > radius, 1.0 + cost * inside * inside, np.inf)
-        gx, gy = np.meshgrid(xs, xs, indexing="ij")
         self.goal = (float(goal[0]), float(goal[1]))
         seed = np.hypot(gx - self.goal[0], gy - self.goal[1])
         fixed = np.where((seed <= SEED_RADIUS * self.spacing) & np.isfinite(self.cost), seed * self.cost, np.inf)
@@ -99,14 +100,41 @@ class SafePathField:
         """(value plus the straight step, node x, node y) of the cheapest reachable node next to (x, y).
 
         Only nodes within two spacings of the nearest reachable one count, so the step never cuts through
-        an obstacle to a cheaper node beyond it.
+        an obstacle to a cheaper node beyond it. The search looks at a window of nodes round the point and
+        widens it until every node that could count lies inside, which gives the whole grid's answer
+        (``_nearest_finite_everywhere``) at a few dozen nodes instead of all of them.
         """
-        fi, fj = np.nonzero(self._finite)
+        h, last = self.spacing, self.n - 1
+        ci, cj = min(max(round(x / h), 0), last), min(max(round(y / h), 0), last)
+        w = WINDOW
+        while True:
+            i0, j0 = max(ci - w, 0), max(cj - w, 0)
+            whole = i0 == 0 and j0 == 0 and ci + w >= last and cj + w >= last
+            found = self._best_in(x, y, i0, min(ci + w, last), j0, min(cj + w, last))
+            # a node outside the window is more than (w + 0.5) spacings away
+            if found is not None and (whole or found[3] + 2.0 * h < (w + 0.5) * h):
+                return found[:3]
+            if whole:
+                raise RuntimeError("no reachable node: query() checks for one first")
+            w *= 2
+
+    def _best_in(self, x: float, y: float, i0: int, i1: int, j0: int, j1: int) -> tuple | None:
+        """The rule of :meth:`_nearest_finite` over nodes [i0, i1] × [j0, j1]: (value, node x, node y,
+        distance to the nearest reachable node), or None when none there is reachable."""
+        fi, fj = np.nonzero(self._finite[i0:i1 + 1, j0:j1 + 1])
+        if not fi.size:
+            return None
+        fi, fj = fi + i0, fj + j0
         nx, ny = fi * self.spacing, fj * self.spacing
         step = np.hypot(nx - x, ny - y)
-        near = step <= step.min() + 2.0 * self.spacing
+        closest = float(step.min())
+        near = step <= closest + 2.0 * self.spacing
         k = int(np.argmin(np.where(near, self.u[fi, fj] + step, np.inf)))
-        return float(self.u[fi[k], fj[k]] + step[k]), float(nx[k]), float(ny[k])
+        return float(self.u[fi[k], fj[k]] + step[k]), float(nx[k]), float(ny[k]), closest
+
+    def _nearest_finite_everywhere(self, x: float, y: float) -> tuple[float, float, float]:
+        """The same rule over the whole grid (the reference the tests hold the windowed search to)."""
+        return self._best_in(x, y, 0, self.n - 1, 0, self.n - 1)[:3]
 
     def query(self, x: float, y: float) -> tuple[float, float, float]:
         """(field value, unit direction x, y of steepest descent) at the point (x, y).

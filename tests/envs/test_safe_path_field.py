@@ -79,3 +79,25 @@ def test_a_large_arena_gets_a_coarser_grid_and_the_same_distances():
     assert (big.n, big.spacing) == (201, 0.25)
     assert big.query(5.0, 5.0)[0] == pytest.approx(math.hypot(35.0, 35.0), rel=0.05)
     assert field(NONE, NONE).spacing == 0.1
+
+
+def test_the_windowed_nearest_node_search_gives_the_whole_grid_answer():
+    # points touching the box, deep inside it (the nearest reachable node is ~1.2 m away, beyond the first
+    # window) and inside a pocket walled off from the goal (its nodes are all unreachable, so the search widens
+    # until it reaches the far side of the walls)
+    pocket_c = np.array([[4.5, 4.5], [1.0, 3.0], [1.0, 7.0], [2.5, 5.0]])
+    pocket_h = np.array([[1.0, 1.0], [1.0, 0.3], [1.0, 0.3], [0.3, 2.3]])
+    grid = field(pocket_c, pocket_h, margin=0.9)
+    assert not grid._finite[10, 50]  # (1.0, 5.0) is inside the pocket, cut off from the goal
+    rng = np.random.default_rng(0)
+    points = [(3.35, 4.5), (4.5, 4.5), (4.9, 4.1), (1.0, 5.0), (0.3, 4.0), (0.02, 0.02), (9.99, 9.99)]
+    points += [tuple(p) for p in rng.uniform(0.0, 10.0, size=(300, 2))]
+    checked = 0
+    for x, y in points:
+        h = grid.spacing
+        i, j = min(int(x / h), grid.n - 2), min(int(y / h), grid.n - 2)
+        if grid._finite[i:i + 2, j:j + 2].all():
+            continue  # query() interpolates there; the search is not used
+        assert grid._nearest_finite(x, y) == grid._nearest_finite_everywhere(x, y)
+        checked += 1
+    assert checked > 30
