@@ -95,6 +95,29 @@ def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
     return (f_last - f_start) / (t_last - t_start), stamps[0][0] - t0, learning / (t_last - t_start)
 
 
+def ceilings(sync_fps: float, sync_share: float, async_fps: float, async_share: float) -> dict[str, float]:
+    """What two processes could reach at most, from the measured shares of a frame spent in updates.
+
+    With collection on one core and updates on the other, a frame cannot take less than the longer of the two,
+    so async / sync ≤ T / max(U, T − U), where T is a one-process frame and U its time in updates. Updates also
+    ran slower beside the collection process (the other core busy), which lowers the ceiling to T / U_async
+    even if the main process did nothing else.
+    """
+    frame, update = 1.0 / sync_fps, sync_share / sync_fps
+    update_async = async_share / async_fps
+    return {"ms_frame": 1e3 * frame, "ms_update": 1e3 * update, "ms_update_async": 1e3 * update_async,
+            "slowdown": update_async / update, "overlap": frame / max(update, frame - update),
+            "with_slowdown": frame / max(update_async, frame - update)}
+
+
+def print_ceilings(sync_fps: float, sync_share: float, async_fps: float, async_share: float) -> None:
+    c = ceilings(sync_fps, sync_share, async_fps, async_share)
+    print(f"one-process frame {c['ms_frame']:.2f} ms, of it in updates {c['ms_update']:.2f} ms; an update's time per "
+          f"frame in async mode {c['ms_update_async']:.2f} ms ({c['slowdown']:.2f}x)")
+    print(f"ceiling of async / sync: {c['overlap']:.2f} with perfect overlap at one-process update speed, "
+          f"{c['with_slowdown']:.2f} at the update speed measured in async mode")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--algo", default="sac")
@@ -133,6 +156,8 @@ def main() -> None:
     for name in modes:
         print(f"| {name} | {fps[name]:.1f} | {first[name]:.2f} | {learning[name]:.0%} |")
     print(f"\nasync / sync frames/s: {fps['own process (async)'] / fps['same process']:.2f}")
+    print_ceilings(fps["same process"], learning["same process"], fps["own process (async)"],
+                   learning["own process (async)"])
     for n in (t for t in args.threads if t != 1):
         print(f"async, {n} learner threads / sync, 1 thread: "
               f"{fps[f'own process (async), {n} threads'] / fps['same process']:.2f}; "
