@@ -4,13 +4,16 @@
 :func:`async_batches`: a spawned worker builds its own training env from a picklable factory, runs a torchrl
 ``Collector`` on a copy of the exploration policy, and sends each batch (with the env's observation
 statistics, which the main process's training env adopts for evaluation and checkpoints) through a queue of
-one. The first batch travels pickled; the main process then allocates :data:`SLOTS` shared-memory batches of
-its structure and hands them to the worker, which from then on writes each batch into a free slot and sends
-only the slot's index: pickling a 50-frame batch cost the main process about 4 ms, a copy out of shared memory
-0.1 ms. After the loop has finished with a batch, the main process copies the current policy weights and
-buffers into shared memory; the worker picks them up before its next batch. The policy is therefore up to two
-batches stale, the price of overlapping collection with updates; runs are not bit-reproducible in this mode
-(the worker's env RNG is not checkpointed). Sync mode (the default) is unchanged.
+one. The first batch travels pickled; the main process then allocates a shared-memory batch of its structure
+(:data:`SLOTS`) and hands it to the worker, which from then on writes each batch into it and sends only its
+index: pickling a 50-frame batch cost the main process about 4 ms, a copy out of shared memory 0.1 ms. After
+the loop has finished with a batch, the main process copies the current policy weights and buffers into
+shared memory. The worker waits until the main process has copied the previous batch out of the slot, picks
+up the newest weights, and only then collects the next batch, so the policy that collects is at most one
+batch behind the learner (the price of overlapping collection with updates). Until session 28 the worker
+collected ahead into a second slot and the queue, two batches behind, and learnt measurably slower on a task
+learnt within a few thousand frames. Runs are not bit-reproducible in this mode (the worker's env RNG is not
+checkpointed). Sync mode (the default) is unchanged.
 """
 
 from __future__ import annotations
@@ -34,7 +37,7 @@ from nrnh_torchrl.envs import obs_normalizer
 
 POLL_S = 2.0  # how often the main process checks that a silent worker is still alive
 JOIN_S = 20.0
-SLOTS = 2  # shared batches: one the main process is reading while the worker fills the other
+SLOTS = 1  # shared batch: the worker fills it again once the main process has copied it out
 
 
 def _put(q: mp.Queue, item: tuple, stop: object) -> bool:
@@ -93,9 +96,24 @@ def _worker(
                               exploration_type=ExplorationType.RANDOM)
         slots: list[TensorDictBase] | None = None
         slot_layout = None
-        for batch in collector:
+        batch_iter = iter(collector)
+        while True:
+            # wait for the main process to take the previous batch, then refresh the weights and collect: the
+            # batch the learner takes next is collected with weights at most one batch old
+            index = _get(free, stop) if slots is not None else None
+            if slots is not None and index is None:
+                break
+            if version.value != seen:
+                with lock, torch.no_grad():
+                    seen = version.value
+                    local.update_(shared)
+            batch = next(batch_iter, None)
+            if batch is None:
+                break
             stats = pickle.dumps(norm.state_dict()) if norm is not None else None
             if slots is None or _layout(batch) != slot_layout:
+                if index is not None:
+                    free.put(index)  # not used: this batch travels pickled
                 # plain pickle bytes: torch's queue pickler would pass shared-memory handles that die with
                 # this process, and the last batches can outlive it
                 sent = _put(batches, ("batch", pickle.dumps(batch.clone()), stats), stop)
@@ -103,17 +121,10 @@ def _worker(
                     slots = _get(slot_handover, stop)
                     slot_layout = _layout(slots[0]) if slots is not None else None
             else:
-                index = _get(free, stop)
-                sent = index is not None
-                if sent:
-                    slots[index].update_(batch)
-                    sent = _put(batches, ("slot", index, stats), stop)
+                slots[index].update_(batch)
+                sent = _put(batches, ("slot", index, stats), stop)
             if not sent:
                 break
-            if version.value != seen:
-                with lock, torch.no_grad():
-                    seen = version.value
-                    local.update_(shared)
         batches.put(("done", None, None))
     except BaseException:  # report everything, the main process decides
         batches.put(("error", traceback.format_exc(), None))

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+import time
 from functools import partial
 
 import torch
@@ -40,9 +42,33 @@ def test_weights_reach_the_worker():
                     actor.module[0].module[-1].bias.fill_(10.0)
         assert len(actions) == 10
         assert not torch.allclose(actions[0], torch.ones_like(actions[0]))
-        assert all(torch.allclose(a, torch.ones_like(a)) for a in actions[3:])  # at most 2 batches stale
+        assert all(torch.allclose(a, torch.ones_like(a)) for a in actions[2:])  # at most 1 batch stale
         # the training env adopted the worker's running statistics (it never stepped itself)
         assert not torch.equal(before, norm.to_observation_norm().loc)
+    finally:
+        batches.close()
+        env.close()
+
+
+def test_with_a_slow_learner_the_worker_collects_at_most_one_batch_behind():
+    """The learner takes longer per batch than collection (as in training): the worker must not collect ahead
+    with old weights. Each batch's actions show which weights collected it (the bias is the batch index)."""
+    factory, env, actor = _stage1(max_steps=40)
+    last = actor.module[0].module[-1]
+    batches = async_batches(factory, env, actor, remaining=160, frames_per_batch=10, init_random_frames=0)
+    try:
+        seen = []
+        for i, batch in enumerate(batches):
+            seen.append(batch["action"])
+            time.sleep(0.3)  # a slow learner: the worker collects 10 frames in a few ms
+            with torch.no_grad():  # what this "update" produced: actions tanh(0.1 * (i + 1)) everywhere
+                for p in actor.parameters():
+                    p.zero_()
+                last.bias.fill_(0.1 * (i + 1))
+        assert len(seen) == 16
+        for k in range(2, 16):  # batch k was collected with the weights published after batch k - 2, no older
+            expected = torch.full_like(seen[k], math.tanh(0.1 * (k - 1)))
+            assert torch.allclose(seen[k], expected, atol=1e-5), (k, seen[k][0])
     finally:
         batches.close()
         env.close()
