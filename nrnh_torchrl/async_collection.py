@@ -10,10 +10,10 @@ index: pickling a 50-frame batch cost the main process about 4 ms, a copy out of
 the loop has finished with a batch, the main process copies the current policy weights and buffers into
 shared memory. The worker waits until the main process has copied the previous batch out of the slot, picks
 up the newest weights, and only then collects the next batch, so the policy that collects is at most one
-batch behind the learner (the price of overlapping collection with updates). Until session 28 the worker
-collected ahead into a second slot and the queue, two batches behind, and learnt measurably slower on a task
-learnt within a few thousand frames. Runs are not bit-reproducible in this mode (the worker's env RNG is not
-checkpointed). Sync mode (the default) is unchanged.
+batch behind the learner, the least lag that still overlaps collection with updates (until session 28 the
+worker collected ahead into a second slot and the queue, two batches behind). The lag slows learning while the
+policy still changes fast (``benchmarks/policy_lag.py``; README "Both cores in training"). Runs are not
+bit-reproducible in this mode (the worker's env RNG is not checkpointed). Sync mode (the default) is unchanged.
 """
 
 from __future__ import annotations
