@@ -3,7 +3,7 @@
 Async mode collects with weights up to one batch behind the learner. To tell the lag from anything else async
 mode changes, this runs the same config in the one-process loop with the collector's weights held ``k``
 batches behind on purpose (``--lags``), and with ``train.async_collection=true`` (``--async``), over seeds,
-and prints the final and periodic evaluation success of each run. The one-process runs are deterministic.
+and prints each run's final evaluation success (20 episodes). The one-process runs are deterministic.
 
     python benchmarks/policy_lag.py [--seeds 1 2 3 4 5] [--lags 0 1] [--async] [--frames 3000]
 

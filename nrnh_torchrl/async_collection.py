@@ -100,9 +100,11 @@ def _worker(
         while True:
             # wait for the main process to take the previous batch, then refresh the weights and collect: the
             # batch the learner takes next is collected with weights at most one batch old
-            index = _get(free, stop) if slots is not None else None
-            if slots is not None and index is None:
-                break
+            index = None
+            if slots is not None:
+                index = _get(free, stop)
+                if index is None:  # stopped
+                    break
             if version.value != seen:
                 with lock, torch.no_grad():
                     seen = version.value
