@@ -11,10 +11,10 @@ from omegaconf import DictConfig
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="evaluate")
 def main(cfg: DictConfig) -> None:
-    from nrnh_torchrl.cli import run_or_exit
-    from nrnh_torchrl.evaluation.suite_run import evaluate_job
+    from nrnh_torchrl.core.cli import run_or_exit
+    from nrnh_torchrl.jobs import evaluate
 
-    run_or_exit(evaluate_job, cfg)
+    run_or_exit(evaluate, cfg)
 
 
 if __name__ == "__main__":

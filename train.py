@@ -8,7 +8,7 @@ from omegaconf import DictConfig
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="train")
 def main(cfg: DictConfig) -> None:
-    from nrnh_torchrl.cli import run_or_exit
+    from nrnh_torchrl.core.cli import run_or_exit
     from nrnh_torchrl.jobs import run_job
 
     run_or_exit(run_job, cfg)

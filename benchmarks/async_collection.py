@@ -1,6 +1,6 @@
 """End-to-end training frames/s at UTD 1: collection in its own process versus the single-process loop.
 
-Runs the real off-policy phase (``nrnh_torchrl.runners.run_offpolicy``'s parts) on SphereNav stage 1 with
+Runs the real off-policy phase (``nrnh_torchrl.core.runners.run_offpolicy``'s parts) on SphereNav stage 1 with
 ``train.async_collection`` false and true, alternating, and prints the steady-state frames/s of each and their
 ratio (target ≥ 1.5×). Steady state = from the first collected batch to the last, so the spawn of the
 worker process (printed separately) and the random warm-up frames are not counted. One learner thread unless
@@ -12,7 +12,7 @@ single-process loop (what ``threads=auto`` runs).
 
 The smaller the networks (``--width``), the larger collection's share of a frame, and the more there is to overlap.
 ``--stock-norm`` adds a third contestant: the single-process loop with torchrl's own VecNormV2 in the training
-env instead of LeanVecNorm (``nrnh_torchrl/running_norm.py``), which shows what that change buys end to end.
+env instead of LeanVecNorm (``nrnh_torchrl/core/running_norm.py``), which shows what that change buys end to end.
 """
 
 from __future__ import annotations
@@ -29,9 +29,9 @@ import torch
 from hydra import compose, initialize_config_dir
 
 from nrnh_torchrl.algorithms import build_algorithm
-from nrnh_torchrl.envs import make_env, reward_term_names
-from nrnh_torchrl.offpolicy import OffPolicyPhase
-from nrnh_torchrl.run_logger import MetricLogger
+from nrnh_torchrl.core.envs import make_env, reward_term_names
+from nrnh_torchrl.core.offpolicy import OffPolicyPhase
+from nrnh_torchrl.core.run_logger import MetricLogger
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

@@ -21,12 +21,12 @@ import numpy as np
 import torch
 from torch import nn
 
-from nrnh_torchrl.checkpoint import load_checkpoint
+from nrnh_torchrl.core.checkpoint import load_checkpoint
 from nrnh_torchrl.export.car import mlp_from_state_dict
 from nrnh_torchrl.export.quantize import quantized_actor, state_dict_bytes
 from nrnh_torchrl.models.cnn import load_model
-from nrnh_torchrl.perception import load_dataset
-from nrnh_torchrl.vision import concat_views
+from nrnh_torchrl.nrnh.perception.data import load_dataset
+from nrnh_torchrl.nrnh.vision import concat_views
 
 
 class Decision(nn.Module):

@@ -18,9 +18,9 @@ import time
 import numpy as np
 import torch
 
-from envs.car_search import CarSearchEnv
+from envs.car.search import CarSearchEnv
 from nrnh_torchrl.models.cnn import CNN1, CNN2, load_model
-from nrnh_torchrl.vision import concat_views, single_views
+from nrnh_torchrl.nrnh.vision import concat_views, single_views
 
 PAPER_REACTION_S = 0.1
 TRIGGERS = ("never", "blocked", "always")

@@ -15,11 +15,11 @@ from pathlib import Path
 import torch
 from tensordict.nn import TensorDictModule
 
-from nrnh_torchrl.checkpoint import load_checkpoint
+from nrnh_torchrl.core.checkpoint import load_checkpoint
 from nrnh_torchrl.export.car import mlp_from_state_dict
 from nrnh_torchrl.export.quantize import quantized_actor
-from nrnh_torchrl.trifold_env import car_env_config, make_car_env
-from nrnh_torchrl.trifold_eval import evaluate_car
+from nrnh_torchrl.nrnh.trifold_env import car_env_config, make_car_env
+from nrnh_torchrl.nrnh.trifold_eval import evaluate_car
 
 
 class Batched(torch.nn.Module):

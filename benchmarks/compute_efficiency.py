@@ -29,10 +29,10 @@ from tensordict import TensorDict
 from torchrl.data import Bounded
 
 from nrnh_torchrl.evaluation.metrics import wilson_interval
-from nrnh_torchrl.handover import build_twin_nets
-from nrnh_torchrl.losses import NRNHDRLLoss
 from nrnh_torchrl.models.cnn import load_model
 from nrnh_torchrl.models.flops import count_flops
+from nrnh_torchrl.nrnh.handover import build_twin_nets
+from nrnh_torchrl.nrnh.losses import NRNHDRLLoss
 
 ROOT = Path(__file__).resolve().parents[1]
 OBS_DIM = 10  # ultrasonic + C_c one-hot (5) + last action (4): conf/env/car_static_a.yaml

@@ -27,7 +27,7 @@ from compute_efficiency import save_figure, two_panels, width_panel
 from scaling import interleaved, random_replay, sac_update_case
 
 from nrnh_torchrl.algorithms import build_algorithm
-from nrnh_torchrl.envs import make_env
+from nrnh_torchrl.core.envs import make_env
 from nrnh_torchrl.evaluation.metrics import wilson_interval
 from nrnh_torchrl.models.flops import count_flops
 

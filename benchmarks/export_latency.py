@@ -13,7 +13,7 @@ import argparse
 import sys
 import tempfile
 
-from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.export.cli import run_export
 from nrnh_torchrl.export.run import ExportCheckError
 

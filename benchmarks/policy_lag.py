@@ -26,8 +26,8 @@ import torch
 from hydra import compose, initialize_config_dir
 from tensordict import TensorDict
 
-import nrnh_torchrl.offpolicy as offpolicy
-from nrnh_torchrl.pipeline import run
+import nrnh_torchrl.core.offpolicy as offpolicy
+from nrnh_torchrl.core.pipeline import run
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 TOY = ["env=spherenav_final", "logger=csv", "train.progress_bar=false", "env.params.arena_size=4.0",

@@ -115,7 +115,7 @@ def sac_update_case(env: object, data: object, width: int, batch: int, updates: 
     from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 
     from nrnh_torchrl.algorithms import build_algorithm
-    from nrnh_torchrl.learner import Learner
+    from nrnh_torchrl.core.learner import Learner
 
     cfg = OmegaConf.to_container(OmegaConf.load("conf/algo/sac.yaml"))
     cfg.update(batch_size=batch, hidden_sizes=[width, width], fast_losses=fast_losses)
@@ -126,7 +126,7 @@ def sac_update_case(env: object, data: object, width: int, batch: int, updates: 
 
 
 def stage1_env() -> object:
-    from nrnh_torchrl.envs import make_env
+    from nrnh_torchrl.core.envs import make_env
 
     return make_env(OmegaConf.to_container(OmegaConf.load("conf/env/spherenav_stage1.yaml")), None, 0, None)
 

@@ -20,7 +20,7 @@ import torch
 from omegaconf import OmegaConf
 from torchrl.envs import TransformedEnv
 
-from nrnh_torchrl.envs import make_env
+from nrnh_torchrl.core.envs import make_env
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 

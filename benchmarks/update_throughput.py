@@ -26,8 +26,8 @@ from torch import nn
 from torchrl.objectives import SoftUpdate
 
 from nrnh_torchrl.algorithms import build_algorithm
-from nrnh_torchrl.envs import make_env
-from nrnh_torchrl.learner import Learner
+from nrnh_torchrl.core.envs import make_env
+from nrnh_torchrl.core.learner import Learner
 
 OBS, ACT, BATCH, HIDDEN, BUFFER = 31, 2, 256, 256, 100_000
 
@@ -200,7 +200,7 @@ class Ours:
         from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
         from torchrl.data.replay_buffers import RandomSampler
 
-        from nrnh_torchrl.offpolicy import uniform_sampler
+        from nrnh_torchrl.core.offpolicy import uniform_sampler
 
         env_cfg = OmegaConf.to_container(OmegaConf.load("conf/env/spherenav_stage1.yaml"))
         algo_cfg = OmegaConf.to_container(OmegaConf.load(f"conf/algo/{algo}.yaml"))

@@ -39,7 +39,7 @@ train:
   keep_checkpoints: 3
   progress_bar: true
   # learning rates of every optimiser over the run: constant (the papers' choice), or linear / cosine from the
-  # configured rates at init_random_frames to lr_final_fraction x them at total_frames (nrnh_torchrl/lr_schedule.py)
+  # configured rates at init_random_frames to lr_final_fraction x them at total_frames (nrnh_torchrl/core/lr_schedule.py)
   lr_schedule: constant
   lr_final_fraction: 0.1
   # collect in a separate process (both cores: env stepping overlaps updates); the policy lags up to 2 batches

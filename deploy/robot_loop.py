@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import onnxruntime as ort
 
-ACTION_NAMES = ("forward", "left", "right", "back")  # envs/car_actions.py order
+ACTION_NAMES = ("forward", "left", "right", "back")  # envs/car/actions.py order
 OBSTACLE_THRESHOLD_M = 0.25  # front reading below this = blocked (conf/env/car_*.yaml obstacle_threshold)
 TARGET_THRESHOLD = 0.5
 N_CASES = 5

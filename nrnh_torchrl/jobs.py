@@ -1,26 +1,36 @@
-"""What ``train.py`` does, by the top-level ``job`` key: ``train`` (one run) or a registered experiment job.
+"""What ``train.py`` does, by the top-level ``job`` key: one explicit table of job name -> entry function.
 
-Experiment presets (``+experiment=...``) that need more than one run — a table over several methods and
-seeds — set ``job`` to their own entry here instead of adding branches to the training pipeline.
+``train`` is one training run; experiment presets (``+experiment=...``) that need more than one run — a gated
+curriculum, a table over several methods and seeds, the perception databases — set ``job`` to their own entry.
+Every job is listed here, and no module registers itself, so importing a work package never imports this table.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 
 from omegaconf import DictConfig
 
-from nrnh_torchrl.registry import Registry
+from nrnh_torchrl.core.pipeline import run as train_run
+from nrnh_torchrl.core.registry import Registry
+from nrnh_torchrl.evaluation.suite_run import evaluate_job
+from nrnh_torchrl.nrnh.perception.job import perception_job
+from nrnh_torchrl.nrnh.table6 import nrnh_table6_job
+from nrnh_torchrl.nrnh.trifold import trifold_job
+from nrnh_torchrl.spherenav.curriculum import curriculum_job
+from nrnh_torchrl.spherenav.finetune import run_warm_up_task
+from nrnh_torchrl.ur3.table3 import ur3_table3_job
 
 Job = Callable[[DictConfig], object]
-JOBS: Registry[Job] = Registry("job")
-
-
-@JOBS.register("train")
-def train_job(cfg: DictConfig) -> dict:
-    from nrnh_torchrl.pipeline import run
-
-    return run(cfg)
+JOBS: Registry[Job] = Registry.of("job", {
+    "train": train_run,
+    "trifold": trifold_job,
+    "perception": perception_job,
+    "nrnh_table6": nrnh_table6_job,
+    "curriculum": curriculum_job,
+    "ur3_table3": ur3_table3_job,
+})
 
 
 def job_name(cfg: DictConfig) -> str:
@@ -29,8 +39,6 @@ def job_name(cfg: DictConfig) -> str:
     if job != "auto":
         return job
     if cfg.get("resume"):  # a resumed run is whatever its folder holds, whatever the defaults now say
-        from pathlib import Path
-
         path = Path(str(cfg.resume)).expanduser()
         run_dir = path if path.is_dir() else path.parent.parent
         return "trifold" if (run_dir / "trifold_config.json").is_file() else "train"
@@ -41,15 +49,6 @@ def run_job(cfg: DictConfig) -> object:
     return JOBS.get(job_name(cfg))(cfg)
 
 
-from nrnh_torchrl.experiments import ur3_table3  # noqa: E402,F401  (registers the "ur3_table3" job)  isort:skip
-
-
-def _register_jobs() -> None:
-    """Import the modules whose jobs register themselves (kept last to avoid import cycles)."""
-    from nrnh_torchrl import curriculum  # noqa: F401
-
-
-_register_jobs()
-from nrnh_torchrl import perception_job  # noqa: E402,F401  (registers the "perception" job)  isort:skip
-from nrnh_torchrl import trifold  # noqa: E402,F401  (registers the "trifold" job)  isort:skip
-from nrnh_torchrl.experiments import nrnh_table6  # noqa: E402,F401  (registers "nrnh_table6")  isort:skip
+def evaluate(cfg: DictConfig) -> dict:
+    """The body of ``evaluate.py``: a suite run, with the warm-up suite's fine-tuning supplied from here."""
+    return evaluate_job(cfg, fine_tune=run_warm_up_task)

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import yaml
 
-from envs.car_search import CarSearchEnv
+from envs.car.search import CarSearchEnv
 
-# Default car geometry (envs/car_config.py): the sensor head sits this far ahead of the rear axle.
+# Default car geometry (envs/car/config.py): the sensor head sits this far ahead of the rear axle.
 HEAD_AHEAD = 0.16 / 2 + 0.235 / 2 + 0.02
 
 

@@ -66,7 +66,7 @@ def stage1_env():
     """The curriculum stage-1 SphereNav env as the algorithms see it, for tests that build losses on its specs."""
     from omegaconf import OmegaConf
 
-    from nrnh_torchrl.envs import make_env
+    from nrnh_torchrl.core.envs import make_env
 
     env = make_env(OmegaConf.to_container(OmegaConf.load(CONF / "env" / "spherenav_stage1.yaml")), None, 0, None)
     yield env

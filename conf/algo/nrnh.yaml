@@ -16,7 +16,7 @@ policy_delay: 2
 # Gaussian noise on the actor's output while training (not in the paper, which does not say how it explores);
 # one macro-action bin is 0.5 wide
 exploration_sigma: 0.2
-# Q_p of eq. 12 scores the action taken (whose reward is r) or the predicted action a_p (nrnh_torchrl/losses/drl.py)
+# Q_p of eq. 12 scores the action taken (whose reward is r) or the predicted action a_p (nrnh_torchrl/nrnh/losses/drl.py)
 critic_action: taken
 # drop the bootstrap term after the target is seen (the equations have no terminal case)
 mask_terminal: true

@@ -20,7 +20,7 @@ num_qvalue_nets: 2
 # true: a LayerNorm between each hidden layer of the critic(s) and its ReLU (not in the thesis or the paper)
 critic_layer_norm: false
 # n > 1: each replay transition carries the discounted sum of n rewards and bootstraps with gamma^n
-# (nrnh_torchrl/n_step.py; not in the thesis, which uses 1)
+# (nrnh_torchrl/core/n_step.py; not in the thesis, which uses 1)
 n_step: 1
 # true: SAC/TD3/DDPG losses computed on plain tensors (nrnh_torchrl/algorithms/fast_losses.py; the same maths,
 # checked against torchrl's loss in tests, about 1.5x the updates/s); false: torchrl's stock loss module

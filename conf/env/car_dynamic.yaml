@@ -1,5 +1,5 @@
 # NRNH-AR dynamic arena (§3.2, Figs. 9-10): a scripted operator rearranges blocks during the episode.
-# Every parameter of envs/car_config.py may be set under params; the layout file's format is in envs/car_layouts.py.
+# Every parameter of envs/car/config.py may be set under params; the layout file's format is in envs/car/layouts.py.
 name: car_dynamic
 id: CarSearch-v0
 family: car

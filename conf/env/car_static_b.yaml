@@ -1,5 +1,5 @@
 # NRNH-AR static arena (b) of Fig. 7 (DRL is trained and evaluated here). Every parameter of
-# envs/car_config.py may be set under params; the layout file's format is in envs/car_layouts.py.
+# envs/car/config.py may be set under params; the layout file's format is in envs/car/layouts.py.
 name: car_static_b
 id: CarSearch-v0
 family: car

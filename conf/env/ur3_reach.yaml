@@ -1,6 +1,6 @@
 # UR3 goal reaching (paper §4.1–4.3): six ±5 mm TCP moves by IK, 100 steps, one target drawn from target_seed.
 # Box centres/sizes and the start point are not in the paper (defaults from environment notes §3, see
-# envs/ur3_workspace.py). The observation follows the algorithm: tabular algos set algo.env_obs=cell (a TCP
+# envs/ur3/workspace.py). The observation follows the algorithm: tabular algos set algo.env_obs=cell (a TCP
 # lattice index), deep ones position; `env.params.obs=...` still overrides it.
 name: ur3_reach
 id: UR3Reach-v0

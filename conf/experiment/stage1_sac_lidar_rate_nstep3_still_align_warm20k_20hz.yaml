@@ -3,7 +3,7 @@
 # env step runs 12 physics substeps (0.05 s) instead of 6, and every count and per-step weight is rescaled so the
 # task is the same in simulated time. Why: at the frozen states of stage-1 freezing timeouts the twin critics are
 # nearly flat in the action (medians: min Q varies by 2.8-4.1 over 96 actions, the best 0.8-2.0 above the actor's,
-# which is zero force in 22 of 38 freezes; python -m nrnh_torchrl.evaluation.action_landscape), so SAC's entropy
+# which is zero force in 22 of 38 freezes; python -m nrnh_torchrl.studies.action_landscape), so SAC's entropy
 # term, largest at the squashed Gaussian's centre, holds the mean at zero force. An action's effect on the return
 # scales with how long it is held, so a longer decision period gives the critic a larger action signal (Tallec et
 # al., 2019, on time discretisation).

@@ -1,6 +1,6 @@
 # @package _global_
 # UR3 paper Table 3: Q-learning, SARSA, DQN and Deep SARSA on ur3_reach over seeds, with Table 3's episode counts;
-# writes table3.md, table3.json and paths_3d.png into the run folder (nrnh_torchrl/experiments/ur3_table3.py).
+# writes table3.md, table3.json and paths_3d.png into the run folder (nrnh_torchrl/ur3/table3.py).
 #   python train.py +experiment=ur3_table3                      # full size
 #   python train.py +experiment=ur3_table3 'ur3_table3.seeds=[1]' # one seed
 defaults:

@@ -7,7 +7,7 @@ threads: 1
 out_dir: perception
 # a folder with datasets/*.npz from an earlier perception run, to reuse instead of collecting again
 dataset_dir: null
-# how the data-collecting car drives (nrnh_torchrl/perception.py)
+# how the data-collecting car drives (nrnh_torchrl/nrnh/perception/data.py)
 collect:
   forward_prob: 0.6
   start_anywhere_prob: 0.5

@@ -3,7 +3,7 @@
 # loop. The default of `python train.py` on the car envs. Phase order is `pipeline.phases` (any order, e.g.
 # [usl, ssl, drl]); the DRL phase's algorithm is `algo=` (nrnh = eq. 12; td3 / ddpg / sac = TD3-m / DDPG-m / SAC-m;
 # `pipeline.phases=[drl]` with any algo, dqn included, is that algorithm alone). Settings of one phase live under
-# pipeline.<phase>; its loss is nrnh_torchrl/losses/<phase>.py, its stop rule nrnh_torchrl/learning_level.py.
+# pipeline.<phase>; its loss is nrnh_torchrl/nrnh/losses/<phase>.py, its stop rule nrnh_torchrl/nrnh/learning_level.py.
 defaults:
   - /perception: quick
 

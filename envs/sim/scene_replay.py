@@ -1,7 +1,7 @@
 """Replay the scenes of failed training episodes: more practice where the policy fails, on the same layouts.
 
 Why: at 150k frames the stage-1 agent's fresh-episode failures concentrate on a few scenes (each with a box
-across the straight start-goal line; ``nrnh_torchrl/evaluation/hard_episodes.py``), which a uniform draw of
+across the straight start-goal line; ``nrnh_torchrl/studies/hard_episodes.py``), which a uniform draw of
 scenes shows rarely. Prioritised
 level replay (Jiang et al., 2021) trains more often on the levels an agent does badly on; this is its simplest
 form: with probability ``prob`` a reset replays a scene whose episode failed, until it is solved or has been

@@ -25,7 +25,7 @@ from torchrl.objectives import DDPGLoss, LossModule, SACLoss, TD3Loss
 from torchrl.objectives.utils import distance_loss
 from torchrl.objectives.value import TD0Estimator
 
-from nrnh_torchrl.n_step import STEPS_KEY
+from nrnh_torchrl.core.n_step import STEPS_KEY
 
 # one Linear of an MLP: weight, bias, and the (weight, bias) of the LayerNorm after it, or None
 Layer = tuple[Tensor, Tensor, tuple[Tensor, Tensor] | None]

@@ -15,7 +15,7 @@ from torchrl.modules import EGreedyModule, QValueActor
 from torchrl.objectives import HardUpdate, LossModule
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts, OptimGroup, adam
-from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.models.actor_critic import OBS, materialize, relu_mlp
 
 

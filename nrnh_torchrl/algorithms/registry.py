@@ -7,9 +7,9 @@ from collections.abc import Mapping
 from torchrl.envs import EnvBase
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.envs import action_kind
-from nrnh_torchrl.errors import ConfigError
-from nrnh_torchrl.registry import Registry
+from nrnh_torchrl.core.envs import action_kind
+from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.registry import Registry
 
 ALGORITHMS: Registry = Registry("algo")
 

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import yaml
 
-from nrnh_torchrl.cli import report_or_exit
-from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.core.cli import report_or_exit
+from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.evaluation.metrics import wilson_interval
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
 from nrnh_torchrl.evaluation.stats import bootstrap_ci, iqm, mean_or_none

@@ -17,7 +17,7 @@ import numpy as np
 import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from nrnh_torchrl.envs import make_gym_env
+from nrnh_torchrl.core.envs import make_gym_env
 from nrnh_torchrl.evaluation.direct import DirectPolicy
 from nrnh_torchrl.evaluation.metrics import Episode
 from nrnh_torchrl.evaluation.rollout import MAX_EVAL_STEPS

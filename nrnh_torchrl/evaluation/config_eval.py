@@ -7,15 +7,15 @@ path itself, so a task is a small picklable description.
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import gymnasium as gym
 from tensordict.nn import TensorDictModuleBase
 from torchrl.envs import EnvBase
 
-from nrnh_torchrl.envs import gym_unwrapped
+from nrnh_torchrl.core.envs import gym_unwrapped
 from nrnh_torchrl.evaluation.batched import episode_seeds, play_batched, spare_envs
 from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection
 from nrnh_torchrl.evaluation.direct import DirectPolicy
@@ -40,6 +40,26 @@ class EvalTask:
     save_trajectories: bool = True
     envs_per_worker: int = 8
     selection: ActionSelection = MEAN
+
+
+@dataclass(frozen=True)
+class WarmUpTask:
+    """Before / fine-tune / after for one warm-up configuration; ``settings`` are the suite's warm-up keys.
+
+    ``fine_tune`` runs it (a module-level function, so the task pickles to a worker): the fine-tuning loop is
+    training, which this evaluation library does not import; ``evaluate.py`` supplies it.
+    """
+
+    checkpoint: str
+    entry: SuiteEntry
+    episodes: int
+    out_dir: str
+    settings: dict = field(default_factory=dict)
+    rules: FailureRules = FailureRules()
+    save_trajectories: bool = True
+    envs_per_worker: int = 8
+    selection: ActionSelection = MEAN
+    fine_tune: Callable[[WarmUpTask], dict] | None = None
 
 
 def episode_metrics(pairs: Sequence[tuple[Episode, Trajectory]], rules: FailureRules) -> dict:

@@ -21,7 +21,7 @@ from tensordict.nn import TensorDictModuleBase
 from torchrl.objectives import SACLoss
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.errors import ConfigError, known_keys
+from nrnh_torchrl.core.errors import ConfigError, known_keys
 from nrnh_torchrl.models.actor_critic import ACTION, OBS
 
 KINDS = ("mean", "critic")

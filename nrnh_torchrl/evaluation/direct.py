@@ -18,7 +18,7 @@ from tensordict.nn import TensorDictModuleBase
 from torchrl.envs import ObservationNorm, TransformedEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from nrnh_torchrl.envs import OBS_KEY, gym_unwrapped, obs_normalizer
+from nrnh_torchrl.core.envs import OBS_KEY, gym_unwrapped, obs_normalizer
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
 
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from nrnh_torchrl.errors import ConfigError, known_keys
+from nrnh_torchrl.core.errors import ConfigError, known_keys
 
 FAILURE_KINDS = (
     "wall_collision",

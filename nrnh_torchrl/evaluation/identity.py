@@ -14,10 +14,10 @@ from collections.abc import Mapping
 from dataclasses import asdict
 from typing import Any
 
+from nrnh_torchrl.core.plain import plain
 from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.suites import suite_settings
-from nrnh_torchrl.plain import plain
 
 
 def _selection(recorded: Mapping) -> dict:

@@ -15,8 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from nrnh_torchrl.cli import report_or_exit
-from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.core.cli import report_or_exit
+from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.evaluation.config_eval import TRAJECTORY_DIR
 from nrnh_torchrl.evaluation.report import fmt, md_table
 from nrnh_torchrl.evaluation.stats import mcnemar_exact

@@ -17,7 +17,7 @@ from typing import TypeVar
 
 import torch
 
-from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.core.errors import ConfigError
 
 T = TypeVar("T")
 R = TypeVar("R")

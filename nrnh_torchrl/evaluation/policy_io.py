@@ -17,11 +17,11 @@ from torchrl.envs import TransformedEnv
 
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.checkpoint import CKPT_DIR, CheckpointManager, load_checkpoint, one_line
-from nrnh_torchrl.envs import make_env, make_gym_env, obs_normalizer, reward_term_names
-from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.core.checkpoint import CKPT_DIR, CheckpointManager, load_checkpoint, one_line
+from nrnh_torchrl.core.envs import make_env, make_gym_env, obs_normalizer, reward_term_names
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
+from nrnh_torchrl.core.learner import Learner
 from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection, selection_policy
-from nrnh_torchrl.learner import Learner
 
 
 @dataclass(frozen=True)

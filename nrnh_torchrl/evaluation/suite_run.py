@@ -10,32 +10,34 @@ import json
 import logging
 import os
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from nrnh_torchrl.errors import ConfigError
-from nrnh_torchrl.evaluation.config_eval import EvalTask, run_evaluation_task
+from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.learner import set_threads
+from nrnh_torchrl.core.run_logger import hydra_run_dir, make_logger
+from nrnh_torchrl.evaluation.config_eval import EvalTask, WarmUpTask, run_evaluation_task
 from nrnh_torchrl.evaluation.critic_guided import ActionSelection
 from nrnh_torchrl.evaluation.failures import FailureRules
-from nrnh_torchrl.evaluation.finetune import WarmUpTask, run_warm_up_task
 from nrnh_torchrl.evaluation.identity import evaluation_identity
 from nrnh_torchrl.evaluation.parallel import map_tasks, resolve_workers
 from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, check_compatible, resolve_checkpoint
 from nrnh_torchrl.evaluation.report import phases, write_report
 from nrnh_torchrl.evaluation.suites import EVAL_SEED_BASE, Suite, expand_suite
-from nrnh_torchrl.learner import set_threads
-from nrnh_torchrl.pipeline import hydra_run_dir
-from nrnh_torchrl.run_logger import make_logger
 
 log = logging.getLogger(__name__)
 WARM_UP_KEYS = ("gradient_steps", "replay_start", "fill_frames", "utd_ratio", "frames_per_batch", "update_obs_norm",
                 "fast_losses")
 
 
-def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path, selection: ActionSelection) -> list:
+FineTune = Callable[[WarmUpTask], dict]
+
+
+def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path, selection: ActionSelection,
+           fine_tune: FineTune | None) -> list:
     rules = FailureRules.from_cfg(cfg.get("failures"))
     batch = cfg.get("envs_per_worker", 8)
     if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
@@ -44,8 +46,11 @@ def _tasks(suite: Suite, cfg: Mapping, checkpoint: str, out_dir: Path, selection
                   save_trajectories=bool(cfg.get("trajectories", True)), envs_per_worker=batch,
                   selection=selection)
     if suite.kind == "warm_up":
+        if fine_tune is None:
+            raise ConfigError(f"suite={suite.name} fine-tunes the agent, which needs the training loop: "
+                              "run it with evaluate.py")
         settings = {k: suite.settings.get(k) for k in WARM_UP_KEYS}
-        return [WarmUpTask(entry=e, settings=settings, **common) for e in suite.entries]
+        return [WarmUpTask(entry=e, settings=settings, fine_tune=fine_tune, **common) for e in suite.entries]
     return [EvalTask(entry=e, **common) for e in suite.entries]
 
 
@@ -72,7 +77,7 @@ class _Prepared:
     out_dir: Path
 
 
-def _prepare(cfg: Mapping, out_dir: Path) -> _Prepared:
+def _prepare(cfg: Mapping, out_dir: Path, fine_tune: FineTune | None) -> _Prepared:
     ckpt = resolve_checkpoint(cfg.get("checkpoint"))
     suite = expand_suite(cfg["suite"], cfg["seed"], cfg.get("episodes"), cfg.get("only"), cfg.get("env_params"),
                          checkpoint_env=ckpt.config["env"])
@@ -90,12 +95,13 @@ def _prepare(cfg: Mapping, out_dir: Path) -> _Prepared:
         log.warning("training seeds of %s reach %d: they may overlap the evaluation seeds", ckpt.path, EVAL_SEED_BASE)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    return _Prepared(cfg, suite, ckpt, _tasks(suite, cfg, str(ckpt.path.resolve()), out_dir, selection), out_dir)
+    tasks = _tasks(suite, cfg, str(ckpt.path.resolve()), out_dir, selection, fine_tune)
+    return _Prepared(cfg, suite, ckpt, tasks, out_dir)
 
 
 def run_task(task: EvalTask | WarmUpTask) -> dict:
     """Run one worker task of any suite kind."""
-    return run_warm_up_task(task) if isinstance(task, WarmUpTask) else run_evaluation_task(task)
+    return task.fine_tune(task) if isinstance(task, WarmUpTask) else run_evaluation_task(task)
 
 
 def _finish(prep: _Prepared, rows: list[dict], workers: int, wall: float) -> dict:
@@ -127,19 +133,19 @@ def _finish(prep: _Prepared, rows: list[dict], workers: int, wall: float) -> dic
     return result
 
 
-def run_suite(cfg: Mapping, out_dir: Path) -> dict:
+def run_suite(cfg: Mapping, out_dir: Path, fine_tune: FineTune | None = None) -> dict:
     """Evaluate every configuration of ``cfg["suite"]`` with the agent of ``cfg["checkpoint"]``."""
-    return run_suites([(cfg, out_dir)])[0]
+    return run_suites([(cfg, out_dir)], fine_tune)[0]
 
 
-def run_suites(jobs: Sequence[tuple[Mapping, Path]]) -> list[dict]:
+def run_suites(jobs: Sequence[tuple[Mapping, Path]], fine_tune: FineTune | None = None) -> list[dict]:
     """Several suites through one worker pool (``workers`` of the first config), longest tasks first.
 
     Why one pool: a warm-up configuration (10 000 gradient steps) takes several times an evaluation one, so
     running suites one after another leaves a core idle at the end of each; here the warm-up tasks start first
     and the short ones fill in around them. Each suite's ``wall_time_s`` is then the whole pool's.
     """
-    preps = [_prepare(cfg, out) for cfg, out in jobs]
+    preps = [_prepare(cfg, out, fine_tune) for cfg, out in jobs]
     tasks = [(i, k, t) for i, p in enumerate(preps) for k, t in enumerate(p.tasks)]
     tasks.sort(key=lambda item: not isinstance(item[2], WarmUpTask))  # stable: warm-up first, order kept
     workers = resolve_workers(jobs[0][0].get("workers", "auto"), len(tasks))
@@ -165,11 +171,11 @@ def console_table(result: Mapping) -> str:
     return "\n".join(lines)
 
 
-def evaluate_job(cfg: DictConfig) -> dict:
+def evaluate_job(cfg: DictConfig, fine_tune: FineTune | None = None) -> dict:
     """The body of ``evaluate.py``: resolve the config, run the suite in Hydra's run folder, print a table."""
     plain = OmegaConf.to_container(cfg, resolve=True)
     out_dir = hydra_run_dir()
-    result = run_suite(plain, out_dir)
+    result = run_suite(plain, out_dir, fine_tune)
     print(console_table(result), flush=True)
     print(f"results: {out_dir}", flush=True)
     return result

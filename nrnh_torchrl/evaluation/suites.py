@@ -20,8 +20,8 @@ import copy
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
-from nrnh_torchrl.errors import ConfigError
-from nrnh_torchrl.plain import plain
+from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.plain import plain
 
 EVAL_SEED_BASE = 1_000_000_000
 MAX_BASE_SEED = 100_000

@@ -5,7 +5,7 @@ places them side by side (``vision.concat_views``: O_co, area-resized to CNN2's 
 four classes into the 5-entry collision-case vector (entry 0 = free ahead, so 0 here; one-hot of the argmax or the
 softmax probabilities, as ``transforms.CollisionCaseEncoder``) and feeds ``[ultrasonic distance, vector]`` to the
 actor. With a free front no views are taken; the actor alone runs on ``[distance, 1, 0, 0, 0, 0]``. The actor's
-value in [-1, 1] is cut into 4 equal bins → forward / left / right / back (``envs.car_actions``).
+value in [-1, 1] is cut into 4 equal bins → forward / left / right / back (``envs.car.actions``).
 """
 
 from __future__ import annotations
@@ -17,11 +17,11 @@ import numpy as np
 import torch
 from torch import nn
 
-from nrnh_torchrl.errors import CheckpointError
+from nrnh_torchrl.core.errors import CheckpointError
 from nrnh_torchrl.export.formats import Graph
 from nrnh_torchrl.models.cnn import load_model
-from nrnh_torchrl.transforms import N_CASES, VECTOR_MODES
-from nrnh_torchrl.vision import concat_views, single_views
+from nrnh_torchrl.nrnh.transforms import N_CASES, VECTOR_MODES
+from nrnh_torchrl.nrnh.vision import concat_views, single_views
 
 ACTOR_INPUTS = 1 + N_CASES  # [ultrasonic distance (m), collision-case vector]
 ACTOR_HIDDEN = (250, 200)
@@ -193,7 +193,7 @@ class TargetViews(nn.Module):
 def real_car_inputs(n: int, seed: int, layout: str = "car_static_a",
                     image_size: Sequence[int] = (150, 150)) -> list[dict[str, torch.Tensor]]:
     """``n`` decisions' sensor readings from the car env with random macro actions, views taken on every step."""
-    from envs.car_search import CarSearchEnv
+    from envs.car.search import CarSearchEnv
 
     env = CarSearchEnv(layout=layout, camera_trigger="always", success_source="external",
                        image_size=tuple(image_size))

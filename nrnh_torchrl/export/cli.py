@@ -11,7 +11,7 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 
 USAGE = ("usage: python -m nrnh_torchrl.export checkpoint=<ckpt file | run dir | perception dir> [out=<dir>] "
          "[quantize=true|false] [decisions=1000] [real=<n>] [seed=0] [actor=<file>] [vector=onehot|probs] "

@@ -23,8 +23,8 @@ from torchrl.modules import TanhModule
 
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.envs import make_env, make_gym_env, obs_normalizer
-from nrnh_torchrl.errors import CheckpointError, ConfigError
+from nrnh_torchrl.core.envs import make_env, make_gym_env, obs_normalizer
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, resolve_checkpoint
 from nrnh_torchrl.export.formats import Graph
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import torch
 from torch import nn
 
-from nrnh_torchrl.errors import ConfigError
+from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.export.car import (
     RANDOM_ACTOR,
     CarDecision,
@@ -29,7 +29,7 @@ from nrnh_torchrl.export.formats import TOLERANCE, diff_entry, export_graph, fai
 from nrnh_torchrl.export.measure import MEMORY_METHOD, one_thread, weight_bytes
 from nrnh_torchrl.export.policy import eval_policy_actions, load_policy, policy_graph
 from nrnh_torchrl.export.quantize import quantization_report, quantized_actor
-from nrnh_torchrl.perception_report import write_json
+from nrnh_torchrl.nrnh.perception.report import write_json
 
 REPORT = "export_report.json"
 LATENCY_METHOD = ("one decision (batch 1) per call, time.perf_counter_ns, 20 warm-up calls; torch.set_num_threads(1), "

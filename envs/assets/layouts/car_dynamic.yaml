@@ -2,7 +2,7 @@
 # above it; the scripted operator (env param `operator`) shifts the movable ones during the episode, and the
 # part marked movable: false stays put. Measured ceilings with the default operator, 30 steps: memoryless rule
 # of C_c 98 %, safe-random 96 %, random 32 % (n = 100 each). The first session's 2 × 2 m dynamic maze is
-# `car_maze_dynamic`. Format: envs/car_layouts.py.
+# `car_maze_dynamic`. Format: envs/car/layouts.py.
 name: car_dynamic
 arena_size: 1.6
 wall_height: 0.30

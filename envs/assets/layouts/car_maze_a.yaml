@@ -1,7 +1,7 @@
 # A harder 2 × 2 m maze (the first session's static arena (a); `env.params.layout=car_maze_a`): the target sits
 # behind barriers in the far corner, and a memoryless agent of C_c reaches it in only ~20 % of 30-step episodes
-# (`python -m envs.car_scripted car_maze_a`), so it is no longer the Table-6 arena.
-# Format: envs/car_layouts.py.
+# (`python -m envs.car.scripted car_maze_a`), so it is no longer the Table-6 arena.
+# Format: envs/car/layouts.py.
 name: car_maze_a
 arena_size: 2.0
 wall_height: 0.30

@@ -2,7 +2,7 @@
 # the right wall and the search turns left instead of right (a policy trained on (a) must learn again, as in the
 # paper, where (b) and (c) train their own DRL phase). Ceilings, 30 steps, n = 100: memoryless rule (left when both
 # sides are free) 99 %, safe-random 98 %, random 44 %. The first session's (b) is `car_maze_b`.
-# Format: envs/car_layouts.py.
+# Format: envs/car/layouts.py.
 name: car_static_b
 arena_size: 1.6
 wall_height: 0.30

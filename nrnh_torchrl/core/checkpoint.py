@@ -1,0 +1,165 @@
+"""Atomic checkpoints: written to a temporary file, fsynced, then renamed over the final name.
+
+A killed run therefore leaves either the previous or the new checkpoint, never half of one; a
+checkpoint that fails to load is reported by file name and resume falls back to the previous good one.
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import os
+import re
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from nrnh_torchrl.core.errors import CheckpointError
+
+log = logging.getLogger(__name__)
+CKPT_DIR = "checkpoints"
+_PATTERN = re.compile(r"^ckpt_(\d{10})\.pt$")
+FORMAT_VERSION = 1
+
+
+def atomic_save(obj: Any, path: Path) -> None:
+    """torch.save to ``path`` so that readers never observe a partial file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as fh:
+        torch.save(obj, fh)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+    dir_fd = os.open(path.parent, os.O_RDONLY)
+    try:
+        os.fsync(dir_fd)
+    finally:
+        os.close(dir_fd)
+
+
+def load_checkpoint(path: Path) -> dict:
+    """Load one checkpoint or raise CheckpointError naming the file and what is wrong with it."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    try:
+        state = torch.load(path, map_location="cpu", weights_only=False)
+    except Exception as exc:  # truncated zip, bad pickle, ...
+        raise CheckpointError(f"checkpoint {path} is truncated or corrupt ({type(exc).__name__}: {exc})") from exc
+    if not isinstance(state, dict) or state.get("format") != FORMAT_VERSION:
+        raise CheckpointError(f"checkpoint {path} is not an nrnh-torchrl checkpoint (format {FORMAT_VERSION})")
+    return state
+
+
+class CheckpointManager:
+    """Numbered checkpoints ``ckpt_<frames>.pt`` in ``<run dir>/checkpoints``, keeping the newest few."""
+
+    def __init__(self, run_dir: Path, keep: int = 3) -> None:
+        self.dir = Path(run_dir) / CKPT_DIR
+        self.keep = max(1, int(keep))
+
+    def path_for(self, frames: int) -> Path:
+        return self.dir / f"ckpt_{frames:010d}.pt"
+
+    def list(self) -> list[Path]:
+        if not self.dir.is_dir():
+            return []
+        return sorted(p for p in self.dir.iterdir() if _PATTERN.match(p.name))
+
+    def save(self, state: dict, frames: int) -> Path:
+        state = {"format": FORMAT_VERSION, **state}
+        path = self.path_for(frames)
+        atomic_save(state, path)
+        for old in self.list()[: -self.keep]:
+            old.unlink(missing_ok=True)
+        return path
+
+    def latest_good(self) -> tuple[Path, dict] | None:
+        """Newest checkpoint that loads; broken ones are reported and skipped."""
+        for path in reversed(self.list()):
+            try:
+                return path, load_checkpoint(path)
+            except CheckpointError as exc:
+                log.warning("%s; falling back to the previous checkpoint", exc)
+        return None
+
+
+def compact_replay_state(replay: Any) -> dict:
+    """A replay buffer's ``state_dict()`` without the rows its storage has not filled yet.
+
+    LazyTensorStorage allocates all ``algo.buffer_size`` rows at the first write and torchrl saves every one: with
+    the default 1e6-transition SAC buffer a checkpoint weighed 270 MB after 200 frames. Only the first ``_len``
+    rows can be sampled, so those are all that is kept; :func:`expand_replay_state` pads them back.
+    """
+    state = replay.state_dict()
+    storage = state.get("_storage")
+    rows = storage.get("_storage") if isinstance(storage, dict) else None
+    n = storage.get("_len") if isinstance(storage, dict) else None
+    if not isinstance(rows, dict) or not isinstance(n, int) or not all(torch.is_tensor(t) for t in rows.values()):
+        return state  # another storage type: saved as torchrl gives it
+    # a shallow copy keeps the OrderedDict's _metadata (TensorDict's batch size), which loading needs
+    trimmed = copy.copy(rows)
+    for key, t in rows.items():
+        trimmed[key] = t[:n].clone()
+    storage["_storage"] = trimmed
+    return {"compact_replay": True, "state": state}
+
+
+def expand_replay_state(saved: dict, max_size: int) -> dict:
+    """Undo :func:`compact_replay_state` for a storage of ``max_size`` rows (a full state passes through)."""
+    if not saved.get("compact_replay"):
+        return saved
+    state = saved["state"]
+    storage = state["_storage"]
+    rows, n = storage["_storage"], storage["_len"]
+    if n > max_size:
+        raise ValueError(f"the saved replay holds {n} transitions, more than algo.buffer_size={max_size}")
+    padded = copy.copy(rows)
+    meta = getattr(rows, "_metadata", {}).get("")
+    if meta is not None:  # the batch size of the storage being filled, in case it differs from the saved one
+        padded._metadata = copy.deepcopy(rows._metadata)
+        padded._metadata[""]["batch_size"] = torch.Size([max_size])
+    for key, t in rows.items():
+        padded[key] = full = t.new_zeros((max_size, *t.shape[1:]))
+        full[:n] = t
+    return {**state, "_storage": {**storage, "_storage": padded}}
+
+
+def resolve_resume(target: str | os.PathLike) -> tuple[Path, Path, dict]:
+    """Map ``resume=`` (a run folder or a checkpoint file) to (run dir, checkpoint path, state)."""
+    target = Path(target).expanduser()
+    if target.is_dir():
+        found = CheckpointManager(target).latest_good()
+        if found is None:
+            # a run killed before its first checkpoint has nothing to continue from: it starts over
+            raise CheckpointError(f"resume={target}: no loadable checkpoint in {target / CKPT_DIR} (the run stopped "
+                                  "before its first checkpoint, or every checkpoint is broken); start it again "
+                                  "without resume=")
+        path, state = found
+        return target, path, state
+    if not target.exists():
+        raise CheckpointError(f"resume={target}: no such run folder or checkpoint file")
+    state = load_checkpoint(target)
+    run_dir = target.parent.parent if target.parent.name == CKPT_DIR else target.parent
+    return run_dir, target, state
+
+
+def restore_or_raise(load: Callable[[dict], None], resume: dict | None) -> None:
+    """Load ``resume['state']`` with ``load``; a state that does not fit the built objects names its file."""
+    if resume is None:
+        return
+    try:
+        load(resume["state"])
+    except (RuntimeError, KeyError, ValueError, TypeError) as exc:
+        raise CheckpointError(f"checkpoint {resume['path']} does not match this config: {one_line(exc)}") from exc
+
+
+def one_line(exc: BaseException, limit: int = 3) -> str:
+    """The first ``limit`` lines of an exception's message joined into one (torch's state-dict errors list every
+    mismatched tensor on its own line; the CLI prints a single line)."""
+    lines = [" ".join(line.split()) for line in str(exc).splitlines() if line.strip()]
+    more = f" (+{len(lines) - limit} more)" if len(lines) > limit else ""
+    return "; ".join(lines[:limit]) + more

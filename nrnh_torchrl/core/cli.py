@@ -1,0 +1,41 @@
+"""Shared entry-point behaviour of ``train.py``, ``evaluate.py`` and the report tools: user errors become one line
+and exit 2."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+from omegaconf import DictConfig
+
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
+
+
+def run_or_exit(job: Callable[[DictConfig], object], cfg: DictConfig) -> None:
+    """Run ``job(cfg)``; a ConfigError or CheckpointError prints ``error: <message>`` and exits with status 2."""
+    try:
+        job(cfg)
+    except (ConfigError, CheckpointError) as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        sys.exit(2)
+
+
+def report_or_exit(make: Callable[[], Mapping[str, Path]]) -> int:
+    """Run a report tool's ``make()`` and print the markdown it wrote; 2 with ``error: <message>`` on a user error."""
+    try:
+        paths = make()
+    except (ConfigError, CheckpointError) as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        return 2
+    print(paths["markdown"].read_text(), flush=True)
+    return 0
+
+
+def add_suite_tool_arguments(parser: argparse.ArgumentParser, out_default: str) -> None:
+    """The options every tool that runs evaluate.py suites over training runs shares."""
+    parser.add_argument("--workers", default="auto", help="evaluation processes (auto = cores)")
+    parser.add_argument("--force", action="store_true", help="evaluate again even where results exist")
+    parser.add_argument("--out", type=Path, default=None, help=f"output folder (default: {out_default})")
+    parser.add_argument("overrides", nargs="*", help="further evaluate.py overrides, e.g. env_params={max_steps:600}")

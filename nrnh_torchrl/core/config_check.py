@@ -1,0 +1,120 @@
+"""Start-up validation of the composed config: one clear line per mistake, before anything is built.
+
+Hydra already rejects unknown group values and unknown keys (struct mode); this adds types and
+ranges, so ``train.total_frames=abc`` or ``eval.episodes=0`` fail at once instead of deep in a run.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Any
+
+from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.run_logger import BACKENDS
+from nrnh_torchrl.core.scene_replay import scene_replay_settings
+
+
+def _get(cfg: Mapping, dotted: str) -> Any:
+    node: Any = cfg
+    for part in dotted.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            raise ConfigError(f"missing config key {dotted!r}")
+        node = node[part]
+    return node
+
+
+def _int(lo: int) -> tuple[Callable[[Any], bool], str]:
+    return (lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= lo), f"an integer >= {lo}"
+
+
+def _num(lo: float, strict: bool = False) -> tuple[Callable[[Any], bool], str]:
+    def ok(v: Any) -> bool:
+        return isinstance(v, int | float) and not isinstance(v, bool) and (v > lo if strict else v >= lo)
+
+    return ok, f"a number {'>' if strict else '>='} {lo}"
+
+
+_BOOL = ((lambda v: isinstance(v, bool)), "true or false")
+
+RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
+    "seed": _int(0),
+    "train.total_frames": _int(1),
+    "train.frames_per_batch": _int(1),
+    "train.init_random_frames": _int(0),
+    "train.utd_ratio": _num(0.0, strict=True),
+    "train.checkpoint_every_frames": _int(1),
+    "train.keep_checkpoints": _int(1),
+    "train.save_replay_buffer": _BOOL,
+    "train.progress_bar": _BOOL,
+    "obs_norm.enabled": _BOOL,
+    "eval.episodes": _int(1),
+    "eval.every_frames": _int(1),
+    "eval.final_episodes": _int(1),
+    "eval.seed_offset": _int(1),
+    "algo.gamma": _num(0.0),
+    "algo.tau": _num(0.0, strict=True),
+    "algo.batch_size": _int(1),
+    "algo.buffer_size": _int(1),
+    # algorithm-specific keys: checked when the algorithm has them (torch would raise a bare ValueError later)
+    "algo.lr": _num(0.0, strict=True),
+    "algo.actor_lr": _num(0.0, strict=True),
+    "algo.critic_lr": _num(0.0, strict=True),
+    "algo.alpha_lr": _num(0.0, strict=True),
+    "algo.alpha_init": _num(0.0, strict=True),
+    "algo.num_qvalue_nets": _int(1),
+    "algo.policy_delay": _int(1),
+    "algo.policy_noise": _num(0.0),
+    "algo.noise_clip": _num(0.0),
+    "algo.exploration_sigma": _num(0.0),
+    "algo.target_update_interval": _int(1),
+    "logger.log_every_frames": _int(1),
+}
+
+
+def check_config(cfg: Mapping) -> None:
+    """Raise ConfigError on the first value of the wrong type or out of range."""
+    for key, (ok, allowed) in RULES.items():
+        if key.startswith("algo.") and key.split(".", 1)[1] not in cfg["algo"]:
+            continue  # algorithm-specific (tabular methods have no replay buffer, for instance)
+        value = _get(cfg, key)
+        if not ok(value):
+            raise ConfigError(f"{key}={value!r} is invalid; expected {allowed}")
+    # optional key: ``++train.exact_resume=true`` until conf/train.yaml lists it
+    if cfg["train"].get("async_collection", False) and cfg["train"].get("exact_resume", False):
+        raise ConfigError("train.async_collection=true cannot be combined with train.exact_resume=true "
+                          "(the collection process's timing makes a run non-reproducible)")
+    schedule = cfg["train"].get("lr_schedule", "constant")
+    if schedule != "constant" and cfg["algo"].get("kind", "offpolicy") != "offpolicy":
+        raise ConfigError(f"train.lr_schedule={schedule!r} applies to off-policy training (algo.kind=offpolicy); "
+                          f"algo.kind={cfg['algo']['kind']!r} does not read it: allowed here: constant")
+    replay = scene_replay_settings(cfg["train"])
+    if replay is not None and (cfg["algo"].get("kind", "offpolicy") != "offpolicy"
+                               or cfg["env"].get("family", "spherenav") != "spherenav"):
+        raise ConfigError(f"train.failed_scene_replay.prob={replay['prob']} applies to off-policy training on "
+                          f"SphereNav envs; algo.kind={cfg['algo'].get('kind', 'offpolicy')!r} on env family "
+                          f"{cfg['env'].get('family')!r} does not read it: allowed here: prob=0")
+    exact = cfg["train"].get("exact_resume", False)
+    if not isinstance(exact, bool):
+        raise ConfigError(f"train.exact_resume={exact!r} is invalid; expected true or false")
+    if exact and not cfg["train"]["save_replay_buffer"]:
+        raise ConfigError("train.exact_resume=true needs train.save_replay_buffer=true (a resumed run must get "
+                          "the replay buffer back to reproduce the uninterrupted one)")
+    if not 0.0 <= cfg["algo"].get("gamma", 0.0) <= 1.0:
+        raise ConfigError(f"algo.gamma={cfg['algo']['gamma']!r} is invalid; expected a number in [0, 1]")
+    if cfg.get("device", "cpu") != "cpu":
+        # nothing reads ``device`` yet: refusing beats silently training on the CPU anyway
+        raise ConfigError(f"device={cfg['device']!r} is invalid; allowed: cpu (training runs on the CPU)")
+    if cfg["threads"] != "auto" and not (isinstance(cfg["threads"], int) and cfg["threads"] >= 1):
+        raise ConfigError(f"threads={cfg['threads']!r} is invalid; expected 'auto' or an integer >= 1")
+    if cfg["logger"]["backend"] not in BACKENDS:
+        raise ConfigError(f"logger.backend={cfg['logger']['backend']!r} is not known; allowed: {', '.join(BACKENDS)}")
+    hidden = cfg["algo"].get("hidden_sizes")
+    if hidden is not None and (not hidden or not all(isinstance(h, int) and h >= 1 for h in hidden)):
+        raise ConfigError(f"algo.hidden_sizes={list(hidden)!r} is invalid; expected a non-empty list of ints >= 1")
+    layer_norm = cfg["algo"].get("critic_layer_norm", False)
+    if not isinstance(layer_norm, bool):
+        raise ConfigError(f"algo.critic_layer_norm={layer_norm!r} is invalid; allowed: true, false")
+    if cfg.get("reward") is not None and cfg["reward"].get("terms") is not None:
+        for name, term in cfg["reward"]["terms"].items():
+            if not isinstance(term, Mapping) or not isinstance(term.get("weight"), int | float):
+                raise ConfigError(f"reward.terms.{name}={term!r} is invalid; expected a mapping with a numeric weight")

@@ -1,0 +1,164 @@
+"""Turn an env config into a TorchRL env: ``GymWrapper`` + the standard transform stack.
+
+The gymnasium env is built by id from ``env.params`` (plus the reward terms for our own envs), so any
+registered gymnasium env works. The transforms count steps, track episode starts for exploration
+modules, sum rewards, and normalise observations with running statistics saved in checkpoints.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import gymnasium as gym
+import torch
+from torchrl.envs import (
+    Compose,
+    DoubleToFloat,
+    GymWrapper,
+    InitTracker,
+    ObservationNorm,
+    RenameTransform,
+    RewardSum,
+    StepCounter,
+    TransformedEnv,
+)
+from torchrl.envs.transforms import VecNormV2
+
+import envs as _registered_envs  # noqa: F401  (registers our gymnasium ids)
+from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.info_reader import NumpyInfoReader, info_spec_from_sample
+from nrnh_torchrl.core.plain import plain
+from nrnh_torchrl.core.running_norm import LeanVecNorm
+
+OBS_KEY = "observation"
+# the un-normalised observation a training env also returns when ``obs_norm.replay: raw`` (see
+# :func:`raw_replay`): off-policy replay stores it and normalises sampled batches with the current statistics
+RAW_OBS_KEY = "raw_observation"
+REPLAY_MODES = ("raw", "normalized")
+
+
+def raw_replay(obs_norm: Mapping | None) -> bool:
+    """Whether replay should hold raw observations, normalised when sampled (``obs_norm.replay: raw``).
+
+    Running statistics drift while an agent learns (on SphereNav stage 1 the goal-distance mean moved from 3.0
+    to 3.8 between 100k and 150k frames). Observations normalised at collection time and kept in a replay
+    buffer then mean different things in one batch; storing raw ones and normalising at sample time with the
+    current statistics keeps every batch consistent with what the policy now sees.
+    """
+    if obs_norm is None or not obs_norm.get("enabled", True):
+        return False
+    mode = obs_norm.get("replay", "normalized")
+    if mode not in REPLAY_MODES:
+        raise ConfigError(f"obs_norm.replay={mode!r} is invalid; allowed: {', '.join(REPLAY_MODES)}")
+    return mode == "raw"
+
+
+def reward_terms(reward_cfg: Mapping) -> dict[str, Any]:
+    """The reward's terms with those named by ``reward.ablate`` (a name or a list) at weight 0.
+
+    One sweep can then remove each term in turn: ``-m reward.ablate=null,progress,safety seed=1,2,3``.
+    """
+    terms = plain(reward_cfg["terms"])
+    ablate = plain(reward_cfg.get("ablate"))
+    names = [] if ablate is None else [ablate] if isinstance(ablate, str) else list(ablate)
+    for name in names:
+        if name not in terms:
+            raise ConfigError(f"reward.ablate names {name!r}, which reward {reward_cfg.get('name')!r} does not have; "
+                              f"its terms: {', '.join(terms)}")
+        terms[name] = {**terms[name], "weight": 0.0}
+    return terms
+
+
+def gym_kwargs(env_cfg: Mapping, reward_cfg: Mapping | None) -> dict[str, Any]:
+    """Keyword arguments for ``gymnasium.make``: the env params, plus ``reward`` terms for our envs."""
+    kwargs = dict(plain(env_cfg.get("params")) or {})
+    if env_cfg.get("accepts_reward", True) and reward_cfg is not None and reward_cfg.get("terms") is not None:
+        kwargs["reward"] = reward_terms(reward_cfg)
+    return kwargs
+
+
+def make_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None) -> gym.Env:
+    """Build the bare gymnasium env, turning its ValueErrors into ConfigErrors that name the config."""
+    env_id = env_cfg["id"]
+    try:
+        return gym.make(env_id, disable_env_checker=True, **gym_kwargs(env_cfg, reward_cfg))
+    except gym.error.Error as exc:
+        raise ConfigError(f"env.id={env_id!r}: {exc}") from exc
+    except (ValueError, TypeError) as exc:
+        raise ConfigError(f"env={env_cfg.get('name', env_id)!r} (env.params / reward.terms): {exc}") from exc
+
+
+def make_env(
+    env_cfg: Mapping,
+    reward_cfg: Mapping | None,
+    seed: int,
+    obs_norm: Mapping | None = None,
+    frozen_norm: bool = False,
+    lean_norm: bool = True,
+) -> TransformedEnv:
+    """TorchRL env with StepCounter, InitTracker, DoubleToFloat, RewardSum and (optionally) observation norm.
+
+    Training envs get VecNormV2 running statistics (as :class:`LeanVecNorm`: the same maths, a fraction of the
+    cost). ``frozen_norm=True`` gives an ObservationNorm instead, whose loc/scale :func:`copy_obs_stats` sets
+    from a training env: an affine map, for evaluation envs that must not update statistics anyway.
+    ``lean_norm=False`` gives torchrl's own VecNormV2 (benchmarks and tests compare the two).
+    """
+    gym_env = make_gym_env(env_cfg, reward_cfg)
+    _, sample_info = gym_env.reset(seed=seed)
+    base = GymWrapper(gym_env)
+    spec = info_spec_from_sample(sample_info)
+    if len(spec.keys()):
+        base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
+    transforms = [StepCounter(), InitTracker(), DoubleToFloat(), RewardSum()]
+    if obs_norm is not None and obs_norm.get("enabled", True):
+        dim = base.observation_spec[OBS_KEY].shape  # also right for Dict spaces (their "observation" entry)
+        if frozen_norm:
+            transforms.append(ObservationNorm(loc=torch.zeros(dim), scale=torch.ones(dim), in_keys=[OBS_KEY],
+                                              standard_normal=True))
+        else:
+            if raw_replay(obs_norm):
+                transforms.append(RenameTransform([OBS_KEY], [RAW_OBS_KEY], create_copy=True))
+            running = LeanVecNorm if lean_norm else VecNormV2
+            transforms.append(running(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
+    env = TransformedEnv(base, Compose(*transforms))
+    env.set_seed(seed)
+    return env
+
+
+def obs_normalizer(env: TransformedEnv) -> VecNormV2 | ObservationNorm | None:
+    """The env's observation normaliser (VecNormV2 or a frozen ObservationNorm), if it has one."""
+    for t in env.transform:
+        if isinstance(t, VecNormV2 | ObservationNorm):
+            return t
+    return None
+
+
+def copy_obs_stats(src: TransformedEnv, dst: TransformedEnv) -> None:
+    """Give ``dst`` the current observation statistics of the training env ``src`` (frozen in ``dst``)."""
+    a, b = obs_normalizer(src), obs_normalizer(dst)
+    if a is None or b is None:
+        return
+    if isinstance(b, VecNormV2):
+        b.load_state_dict(a.state_dict())
+        b.freeze()
+        return
+    frozen = a.to_observation_norm() if isinstance(a, VecNormV2) else a
+    with torch.no_grad():
+        b.loc.copy_(frozen.loc)
+        b.scale.copy_(frozen.scale)
+
+
+def gym_unwrapped(env: TransformedEnv) -> gym.Env:
+    """The gymnasium env inside a TorchRL env made by :func:`make_env`."""
+    return env.base_env._env.unwrapped
+
+
+def reward_term_names(env: TransformedEnv) -> list[str]:
+    """Names of the reward terms the env reports in ``info['episode_reward_terms']`` (empty if none)."""
+    return list(getattr(gym_unwrapped(env), "reward_term_names", []) or [])
+
+
+def action_kind(env: TransformedEnv) -> str:
+    """'continuous' or 'discrete', from the action spec's domain."""
+    return "discrete" if env.action_spec.domain == "discrete" else "continuous"

@@ -1,0 +1,123 @@
+"""Metric logging through torchrl's loggers (wandb offline by default, CSV, TensorBoard, or none).
+
+torchrl's CSVLogger crashes on ``None`` and NaN pollutes dashboards, so values that are missing or not
+finite are dropped here, at one place, before any backend sees them.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+from torchrl.record.loggers import Logger
+
+from nrnh_torchrl.core.errors import ConfigError
+
+BACKENDS = ("wandb", "csv", "tensorboard", "none")
+
+
+class MetricLogger:
+    """Thin front over a torchrl Logger that filters values and remembers the last of each."""
+
+    def __init__(self, backend: Logger | None) -> None:
+        self.backend = backend
+        self.last: dict[str, float] = {}
+
+    def log(self, metrics: Mapping[str, object], step: int) -> None:
+        for key, value in metrics.items():
+            if value is None or isinstance(value, bool | str):
+                continue
+            value = float(value)
+            if not math.isfinite(value):
+                continue
+            self.last[key] = value
+            if self.backend is not None:
+                self.backend.log_scalar(key, value, step=step)
+
+    def log_config(self, config: Mapping) -> None:
+        if self.backend is not None:
+            self.backend.log_hparams(dict(config))
+
+    def close(self) -> None:
+        experiment = getattr(self.backend, "experiment", None)
+        finish = getattr(experiment, "finish", None)
+        if callable(finish):
+            finish()
+
+
+def sweep_group() -> str | None:
+    """The wandb group of a Hydra multirun job: its sweep folder's last two parts (``<date>_<time>`` by default).
+
+    Every job of one ``-m`` sweep, on any launcher, gets the same name; None outside a multirun.
+    """
+    try:
+        from hydra.core.hydra_config import HydraConfig
+        from hydra.types import RunMode
+
+        hydra_cfg = HydraConfig.get()
+    except (ImportError, ValueError):  # not inside a Hydra app
+        return None
+    if hydra_cfg.mode != RunMode.MULTIRUN:
+        return None
+    return "_".join(Path(str(hydra_cfg.sweep.dir)).parts[-2:])
+
+
+def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogger:
+    """Build the configured backend; wandb runs offline unless ``logger.mode=online``.
+
+    wandb's group is ``logger.group``, or in a multirun the sweep's :func:`sweep_group`, so that one sweep's runs
+    sit together in the wandb UI; the derived group is written into ``logger_cfg`` (see below).
+    """
+    backend = logger_cfg.get("backend", "none")
+    if backend not in BACKENDS:
+        raise ConfigError(f"logger.backend={backend!r} is not known; allowed: {', '.join(BACKENDS)}")
+    if backend == "none":
+        return MetricLogger(None)
+    if backend == "csv":
+        from torchrl.record.loggers import CSVLogger
+
+        return MetricLogger(CSVLogger(exp_name=exp_name, log_dir=str(run_dir / "logs")))
+    if backend == "tensorboard":
+        from torchrl.record.loggers import TensorboardLogger
+
+        return MetricLogger(TensorboardLogger(exp_name=exp_name, log_dir=str(run_dir / "logs")))
+    from torchrl.record.loggers import WandbLogger
+
+    mode = logger_cfg.get("mode", "offline")
+    if mode not in ("offline", "online", "disabled"):
+        raise ConfigError(f"logger.mode={mode!r} is not known; allowed: offline, online, disabled")
+    group = logger_cfg.get("group") or sweep_group()
+    if group is not None and isinstance(logger_cfg, dict):  # the plain config of a run
+        # kept in the run's config, which checkpoints carry, so that a resumed run joins the same group
+        logger_cfg["group"] = str(group)
+    os.environ.setdefault("WANDB_SILENT", "true")
+    return MetricLogger(
+        WandbLogger(
+            exp_name=exp_name,
+            offline=mode == "offline",
+            save_dir=str(run_dir),
+            project=logger_cfg.get("project", "nrnh-torchrl"),
+            group=None if group is None else str(group),
+            mode=mode,
+            log_env_packages=False,
+        )
+    )
+
+
+def exp_name(plain: dict) -> str:
+    """The logger's experiment name of one run: ``<env>_<algo>_s<seed>``."""
+    return f"{plain['env']['name']}_{plain['algo']['name']}_s{plain['seed']}"
+
+
+def hydra_run_dir() -> Path:
+    """The Hydra run folder of this job, or ./outputs/manual outside Hydra."""
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        return Path(HydraConfig.get().runtime.output_dir)
+    except ValueError:
+        path = Path("outputs/manual")
+        path.mkdir(parents=True, exist_ok=True)
+        return path

@@ -1,1 +1,0 @@
-"""Experiment jobs that need more than one training run (selected by ``job:`` in an experiment preset)."""

@@ -1,0 +1,120 @@
+"""``+experiment=ur3_table3``: train Q-learning, SARSA, DQN and Deep SARSA on UR3 reach over seeds; write Table 3.
+
+Each run goes through the ordinary training pipeline (its own folder under ``<run dir>/runs``) with the env's
+episode log switched on; the best training episode's path is then smoothed and timed (``nrnh_torchrl.ur3.smoothing``).
+Budgets are Table 3's episode counts: tabular methods run exactly that many episodes, the DRL methods that many
+times ``env.params.max_steps`` frames (episodes that leave A_search early make their count larger).
+"""
+
+from __future__ import annotations
+
+import copy
+import logging
+import time
+from collections.abc import Mapping
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.ur3.smoothing import path_report
+from nrnh_torchrl.ur3.solutions import best_solution, read_episodes
+from nrnh_torchrl.ur3.table3_report import plot_paths, write_tables
+
+log = logging.getLogger(__name__)
+CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
+
+
+def algo_config(method: str) -> DictConfig:
+    """``conf/algo/<method>.yaml`` as Hydra composes it (inside a Hydra app, or standalone in tests)."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    overrides = [f"algo={method}"]
+    if GlobalHydra.instance().is_initialized():
+        return compose(config_name="train", overrides=overrides).algo
+    with initialize_config_dir(version_base="1.3", config_dir=str(CONF_DIR)):
+        return compose(config_name="train", overrides=overrides).algo
+
+
+def run_config(cfg: DictConfig, method: str, seed: int, episodes: int, run_dir: Path) -> DictConfig:
+    """The job's config turned into one training run of ``method`` with ``seed`` and the episode log on."""
+    job = cfg.ur3_table3
+    run = copy.deepcopy(cfg)
+    OmegaConf.set_struct(run, False)
+    run.job = "train"
+    run.seed = int(seed)
+    algo = algo_config(method)
+    OmegaConf.set_struct(algo, False)
+    run.algo = OmegaConf.merge(algo, (job.get("algo_overrides") or {}).get(method) or {})
+    if run.algo.kind == "tabular":
+        run.algo.episodes = int(episodes)
+    else:
+        run.train.total_frames = int(episodes) * int(run.env.params.max_steps)
+    run.env.params.episode_log = str(run_dir / "episodes_seed{seed}.jsonl")
+    return run
+
+
+def _check(job: Mapping) -> None:
+    methods, seeds, episodes = list(job["methods"]), list(job["seeds"]), dict(job["episodes"])
+    if not methods or not seeds:
+        raise ConfigError(f"ur3_table3.methods={methods!r} / seeds={seeds!r} are invalid; expected non-empty lists")
+    missing = [m for m in methods if not isinstance(episodes.get(m), int) or episodes[m] < 1]
+    if missing:
+        raise ConfigError(f"ur3_table3.episodes needs an integer >= 1 for {', '.join(missing)}; got {episodes!r}")
+
+
+def seed_row(method: str, seed: int, summary: Mapping, run_dir: Path, job: Mapping) -> tuple[dict, dict | None]:
+    """One per-seed row of Table 3 and the raw/smoothed paths of its best solution (None if it has none)."""
+    row = {"method": method, "seed": seed, "episodes": int(summary["episodes"]), "frames": int(summary["frames"]),
+           "train_wall_s": float(summary["wall_time_s"]), "eval_success_rate": summary["eval"]["success_rate"],
+           "run_dir": str(run_dir)}
+    sol = best_solution(read_episodes(run_dir / f"episodes_seed{seed}.jsonl"))
+    if sol is None:
+        return row, None
+    smoothing, execution = dict(job["smoothing"]), dict(job["execution"])
+    report, smooth = path_report(sol.path, **smoothing, **execution)
+    row.update({"best_episode": sol.episode, "best_wall_s": sol.wall_s, "points": sol.points,
+                "delta_pct": sol.delta_pct, "target": sol.target.tolist(), **report.as_dict()})
+    return row, {"raw": sol.path, "smooth": smooth.points, "target": sol.target,
+                 "caption": f"seed {seed}, δ {sol.delta_pct:.2f} %"}
+
+
+def ur3_table3_job(cfg: DictConfig) -> dict:
+    from nrnh_torchrl.core.pipeline import run
+    from nrnh_torchrl.core.run_logger import hydra_run_dir
+
+    job = OmegaConf.to_container(cfg.ur3_table3, resolve=True)
+    _check(job)
+    out = Path(job.get("output_dir") or hydra_run_dir())
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    rows, best_paths = [], {}
+    for method in job["methods"]:
+        for seed in job["seeds"]:
+            run_dir = out / "runs" / f"{method}_s{seed}"
+            summary = run(run_config(cfg, method, seed, job["episodes"][method], run_dir), run_dir=run_dir)
+            row, paths = seed_row(method, int(seed), summary, run_dir, job)
+            rows.append(row)
+            log.info("ur3_table3 %s seed %s: delta %s %%, points %s", method, seed, row.get("delta_pct"),
+                     row.get("points"))
+            if paths is not None and (method not in best_paths or row["delta_pct"] < best_paths[method][0]):
+                best_paths[method] = (row["delta_pct"], paths)
+    wall = time.perf_counter() - t0
+    ex = job["execution"]
+    notes = [
+        "Ours: PyBullet kinematic UR3 (DH URDF, damped least-squares IK), 2-core CPU; paper: Gazebo + ROS.",
+        "Box sizes, start point and target (env.params.target_seed) are not in the paper (environment notes §3).",
+        "Best solution: the training episode whose path comes closest to the target (smallest δ, then fewest "
+        "points); its path is cut at that point. Time = wall-clock seconds from the training env's creation "
+        "to the end of that episode.",
+        f"Times default / B-spline: the raw and the B-spline path ({job['smoothing']}) executed through IK with "
+        f"TCP speed <= {ex['v_max']} m/s and tangential and normal acceleration <= {ex['a_max']} m/s² "
+        "(the raw path stops at every corner).",
+        f"Whole job: {wall:.0f} s wall time.",
+    ]
+    md, js = write_tables(out, rows, notes, {"wall_time_s": wall, "config": job})
+    png = plot_paths(out / "paths_3d.png", {m: paths for m, (_, paths) in best_paths.items()})
+    print(md.read_text(), flush=True)
+    log.info("wrote %s, %s, %s", md, js, png)
+    return {"table_md": str(md), "table_json": str(js), "plot": str(png), "rows": rows, "wall_time_s": wall}

@@ -1,0 +1,73 @@
+import pytest
+import torch
+
+from nrnh_torchrl.core.checkpoint import CheckpointManager, load_checkpoint, resolve_resume
+from nrnh_torchrl.core.errors import CheckpointError
+
+
+def test_atomic_save_keeps_newest_and_leaves_no_tmp(tmp_path):
+    mgr = CheckpointManager(tmp_path, keep=2)
+    for frames in (100, 200, 300):
+        mgr.save({"w": torch.full((3,), float(frames))}, frames)
+    names = [p.name for p in mgr.list()]
+    assert names == ["ckpt_0000000200.pt", "ckpt_0000000300.pt"]
+    assert not list((tmp_path / "checkpoints").glob("*.tmp"))
+    path, state = mgr.latest_good()
+    assert path.name == "ckpt_0000000300.pt" and state["w"][0] == 300
+
+
+def test_corrupt_checkpoint_names_file_and_resume_falls_back(tmp_path):
+    mgr = CheckpointManager(tmp_path, keep=3)
+    mgr.save({"w": 1}, 100)
+    good = mgr.save({"w": 2}, 200)
+    bad = mgr.path_for(300)
+    bad.write_bytes(good.read_bytes()[:50])  # a truncated file, as a kill mid-write without tmp+rename would leave
+    with pytest.raises(CheckpointError, match="ckpt_0000000300.pt"):
+        load_checkpoint(bad)
+    run_dir, path, state = resolve_resume(tmp_path)
+    assert run_dir == tmp_path and path == good and state["w"] == 2
+
+
+def test_resume_errors_are_clear(tmp_path):
+    with pytest.raises(CheckpointError, match="no loadable checkpoint"):
+        resolve_resume(tmp_path)
+    with pytest.raises(CheckpointError, match="no such run folder"):
+        resolve_resume(tmp_path / "nope")
+    foreign = tmp_path / "foreign.pt"
+    torch.save({"hello": 1}, foreign)
+    with pytest.raises(CheckpointError, match="not an nrnh-torchrl checkpoint"):
+        load_checkpoint(foreign)
+
+
+def _buffer(size: int):
+    from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+    from torchrl.data.replay_buffers import RandomSampler
+
+    return TensorDictReplayBuffer(storage=LazyTensorStorage(size), sampler=RandomSampler(), batch_size=8)
+
+
+@pytest.mark.parametrize("stored", [30, 100, 250], ids=["part_filled", "exactly_full", "wrapped"])
+def test_compact_replay_round_trip(stored):
+    """Only the filled rows are saved; the restored buffer samples and continues writing like the original."""
+    from tensordict import TensorDict
+
+    from nrnh_torchrl.core.checkpoint import compact_replay_state, expand_replay_state
+
+    rb = _buffer(100)
+    data = TensorDict({"observation": torch.arange(stored * 3.0).reshape(stored, 3),
+                       ("next", "done"): torch.zeros(stored, 1, dtype=torch.bool)}, [stored])
+    rb.extend(data)
+    saved = compact_replay_state(rb)
+    assert saved["state"]["_storage"]["_storage"]["observation"].shape[0] == min(stored, 100)
+    copy = _buffer(100)
+    copy.load_state_dict(expand_replay_state(saved, 100))
+    assert len(copy) == len(rb)
+    more = TensorDict({"observation": -torch.ones(7, 3), ("next", "done"): torch.ones(7, 1, dtype=torch.bool)}, [7])
+    rb.extend(more)
+    copy.extend(more)
+    torch.manual_seed(0)
+    a = rb.sample()
+    torch.manual_seed(0)
+    b = copy.sample()
+    assert torch.equal(a["observation"], b["observation"]) and torch.equal(a["next", "done"], b["next", "done"])
+    assert torch.equal(rb.storage[: len(rb)]["observation"], copy.storage[: len(copy)]["observation"])

@@ -1,0 +1,216 @@
+"""Crash-proof runs: ``train.py`` killed with SIGKILL at seeded random points resumes to the uninterrupted result.
+
+Every run here is a real ``train.py`` subprocess (Hydra, atomic checkpoints, the CLI's exit codes). With
+``train.exact_resume=true`` and ``train.save_replay_buffer=true`` a resumed run must end with the same frames,
+episodes, updates, checkpoint list, evaluation history and final weights as a run that was never killed. A run
+killed before its first checkpoint cannot be resumed: ``resume=`` exits with status 2 and says to start again,
+and starting the same command again gives the reference result.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+
+from tests.conftest import ROOT, TINY, run_train_subprocess
+
+FRAMES, EVERY = 600, 100
+RUN = [a for a in TINY if not a.startswith(("logger", "train.total_frames"))] + [
+    "env=spherenav_final",
+    "logger=none",
+    f"train.total_frames={FRAMES}",
+    f"train.checkpoint_every_frames={EVERY}",
+    "train.save_replay_buffer=true",
+    "++train.exact_resume=true",
+]
+COMPARED = ("frames", "episodes", "updates", "checkpoints", "eval", "eval_history")
+# fields of summary.json that differ between two identical runs by nature
+NOT_REPRODUCIBLE = {"wall_time_s", "run_dir", "resumed_from"}
+
+# Kill points, drawn once from a seeded RNG: (name, checkpoint index to wait for (0 = none), extra delay in s).
+_rng = random.Random(20261213)
+KILL_POINTS = [
+    ("before_any_checkpoint", 0, 0.0),
+    ("after_first_checkpoint", 1, 0.0),
+    ("mid_run", _rng.randint(2, FRAMES // EVERY - 1), round(_rng.uniform(0.0, 0.15), 3)),
+]
+
+
+def _ckpt(run_dir: Path, index: int) -> Path:
+    return run_dir / "checkpoints" / f"ckpt_{index * EVERY:010d}.pt"
+
+
+def _summary(run_dir: Path) -> dict:
+    return json.loads((run_dir / "summary.json").read_text())
+
+
+def _start(run_dir: Path, cwd: Path) -> subprocess.Popen:
+    env = dict(os.environ, PYTHONPATH=str(ROOT), WANDB_MODE="offline")
+    return subprocess.Popen([sys.executable, str(ROOT / "train.py"), *RUN, f"hydra.run.dir={run_dir}"], cwd=cwd,
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+
+def _kill_at(proc: subprocess.Popen, run_dir: Path, index: int, delay: float, timeout: float = 120.0) -> None:
+    """SIGKILL ``proc`` once checkpoint ``index`` exists (index 0: once Hydra has written the run folder)."""
+    marker = _ckpt(run_dir, index) if index else run_dir / ".hydra" / "config.yaml"
+    t0 = time.monotonic()
+    while not marker.exists():
+        if proc.poll() is not None:
+            pytest.fail(f"train.py ended (rc {proc.returncode}) before the kill point {marker.name}: "
+                        f"{proc.stderr.read()[-2000:]}")
+        if time.monotonic() - t0 > timeout:
+            proc.kill()
+            pytest.fail(f"no {marker} after {timeout} s")
+        time.sleep(0.005)
+    time.sleep(delay)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    assert proc.returncode == -signal.SIGKILL, "the run finished before it could be killed"
+    assert not (run_dir / "summary.json").exists()
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory) -> Path:
+    """One uninterrupted run of the same command."""
+    cwd = tmp_path_factory.mktemp("reference")
+    proc = run_train_subprocess(RUN + [f"hydra.run.dir={cwd / 'run'}"], cwd=cwd)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return cwd / "run"
+
+
+def _assert_same_run(run_dir: Path, reference: Path) -> None:
+    got, want = _summary(run_dir), _summary(reference)
+    for key in COMPARED:
+        assert got[key] == want[key], key
+    assert got["checkpoints"][-1] == f"ckpt_{FRAMES:010d}.pt"
+    # the final weights too, not just the evaluation they produced
+    a = torch.load(run_dir / "checkpoints" / got["checkpoints"][-1], weights_only=False)["learner"]["loss"]
+    b = torch.load(reference / "checkpoints" / want["checkpoints"][-1], weights_only=False)["learner"]["loss"]
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+@pytest.mark.parametrize("name,index,delay", KILL_POINTS, ids=[k[0] for k in KILL_POINTS])
+def test_sigkill_then_resume_matches_uninterrupted_run(name, index, delay, reference, tmp_path):
+    run_dir = tmp_path / "run"
+    _kill_at(_start(run_dir, tmp_path), run_dir, index, delay)
+    resume = run_train_subprocess([f"resume={run_dir}", f"hydra.run.dir={tmp_path / 'resume'}"], cwd=tmp_path)
+    if index == 0:
+        assert not _ckpt(run_dir, 1).exists(), "kill point was meant to be before the first checkpoint"
+        # decided behaviour: nothing to resume from is a clear one-line error, and the same command starts over
+        assert resume.returncode == 2, resume.stderr[-2000:]
+        line = resume.stderr.strip().splitlines()[-1]
+        assert line.startswith("error: resume=") and "no loadable checkpoint" in line and "without resume=" in line
+        again = run_train_subprocess(RUN + [f"hydra.run.dir={run_dir}"], cwd=tmp_path)
+        assert again.returncode == 0, again.stderr[-3000:]
+    else:
+        assert resume.returncode == 0, resume.stderr[-3000:]
+        assert _summary(run_dir)["resumed_from"] == str(run_dir)
+    _assert_same_run(run_dir, reference)
+
+
+def test_killed_twice_while_resuming_still_matches(reference, tmp_path):
+    """A resumed run that is killed again resumes again (kill points 2 and 4 of 6 checkpoints)."""
+    run_dir = tmp_path / "run"
+    _kill_at(_start(run_dir, tmp_path), run_dir, 2, 0.0)
+    env = dict(os.environ, PYTHONPATH=str(ROOT), WANDB_MODE="offline")
+    proc = subprocess.Popen([sys.executable, str(ROOT / "train.py"), f"resume={run_dir}",
+                             f"hydra.run.dir={tmp_path / 'resume1'}"], cwd=tmp_path, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    _kill_at(proc, run_dir, 4, 0.0)
+    resume = run_train_subprocess([f"resume={run_dir}", f"hydra.run.dir={tmp_path / 'resume2'}"], cwd=tmp_path)
+    assert resume.returncode == 0, resume.stderr[-3000:]
+    _assert_same_run(run_dir, reference)
+
+
+def test_same_seed_same_summary_json(reference, tmp_path):
+    """Two fresh processes with one seed write the same summary.json, except the fields listed as not reproducible."""
+    proc = run_train_subprocess(RUN + [f"hydra.run.dir={tmp_path / 'again'}"], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    a, b = _summary(reference), _summary(tmp_path / "again")
+    assert a.keys() == b.keys() and NOT_REPRODUCIBLE <= a.keys()
+    assert {k: v for k, v in a.items() if k not in NOT_REPRODUCIBLE} == {
+        k: v for k, v in b.items() if k not in NOT_REPRODUCIBLE
+    }
+    assert a["wall_time_s"] > 0 and a["run_dir"] != b["run_dir"]
+
+
+def test_default_settings_are_deterministic_too(tmp_path):
+    """Without exact_resume (the default training loop) the same seed still gives the same summary.json."""
+    base = [a for a in RUN if "exact_resume" not in a and "save_replay" not in a] + ["train.total_frames=300"]
+    runs = []
+    for name in ("a", "b"):
+        proc = run_train_subprocess(base + [f"hydra.run.dir={tmp_path / name}"], cwd=tmp_path)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+        runs.append({k: v for k, v in _summary(tmp_path / name).items() if k not in NOT_REPRODUCIBLE})
+    assert runs[0] == runs[1]
+
+
+def test_broken_newest_checkpoints_fall_back_to_the_last_good_one(reference, tmp_path):
+    """Truncated newest, garbled second newest and a half-written .tmp: resume names them and uses the third."""
+    run_dir = tmp_path / "run"
+    shutil.copytree(reference, run_dir)
+    (run_dir / "summary.json").unlink()
+    ckpts = run_dir / "checkpoints"
+    assert sorted(p.name for p in ckpts.iterdir()) == [f"ckpt_{f:010d}.pt" for f in (400, 500, 600)]
+    newest, second = ckpts / f"ckpt_{600:010d}.pt", ckpts / f"ckpt_{500:010d}.pt"
+    newest.write_bytes(newest.read_bytes()[:4096])
+    second.write_bytes(random.Random(1).randbytes(second.stat().st_size))
+    (ckpts / "ckpt_0000000700.pt.tmp").write_bytes(b"half a checkpoint")
+    proc = run_train_subprocess([f"resume={run_dir}", f"hydra.run.dir={tmp_path / 'resume'}"], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    out = proc.stdout + proc.stderr
+    for broken in (newest, second):
+        assert f"checkpoint {broken} is truncated or corrupt" in out and "falling back" in out
+    assert "resuming" in out and "ckpt_0000000400.pt (400 frames)" in out
+    _assert_same_run(run_dir, reference)
+
+
+IN_PROCESS = [a for a in TINY if not a.startswith("logger")] + ["logger=none", "train.save_replay_buffer=true",
+                                                                 "++train.exact_resume=true"]
+
+
+@pytest.mark.parametrize("extra", [
+    ["algo=td3"],
+    ["algo=ddpg", "algo.buffer_size=60"],  # the replay buffer has wrapped by the 100-frame checkpoint
+    ["env=spherenav_stage3", "reward=spherenav_curriculum"],  # static boxes and moving cylinders
+    # 20-step episodes all fail, so failed scenes are queued and replayed on both sides of the checkpoint
+    ["env=spherenav_stage3", "reward=spherenav_curriculum", "env.params.max_steps=20",
+     "train.failed_scene_replay.prob=0.5"],
+], ids=["td3", "ddpg_wrapped_replay", "sac_moving_obstacles", "failed_scene_replay"])
+def test_exact_resume_in_process(extra, tmp_path):
+    """Resumed from its first checkpoint, a run ends exactly like the run that went on (exploration noise,
+    replay, obstacle motion); without exact_resume it would not (see the SIGKILL tests' negative check)."""
+    from nrnh_torchrl.core.checkpoint import CheckpointManager
+    from nrnh_torchrl.core.pipeline import run
+    from tests.conftest import compose_cfg
+
+    full = run(compose_cfg(IN_PROCESS + extra), run_dir=tmp_path / "full")
+    shutil.copytree(tmp_path / "full" / "checkpoints", tmp_path / "cut" / "checkpoints")
+    mgr = CheckpointManager(tmp_path / "cut")
+    for path in mgr.list()[1:]:
+        path.unlink()
+    assert [p.name for p in mgr.list()] == ["ckpt_0000000100.pt"]
+    resumed = run(compose_cfg([f"resume={tmp_path / 'cut'}"]))
+    assert {k: resumed[k] for k in COMPARED} == {k: full[k] for k in COMPARED}
+
+
+def test_killed_after_the_final_checkpoint_does_not_evaluate_twice(tmp_path):
+    """The last checkpoint carries the final evaluation; resuming from it only rewrites summary.json."""
+    from nrnh_torchrl.core.pipeline import run
+    from tests.conftest import compose_cfg
+
+    full = run(compose_cfg(IN_PROCESS + ["train.total_frames=200"]), run_dir=tmp_path)
+    (tmp_path / "summary.json").unlink()
+    resumed = run(compose_cfg([f"resume={tmp_path}"]))
+    assert resumed["eval_history"] == full["eval_history"] and len(full["eval_history"]) == 2
+    assert resumed["eval"] == full["eval"] and resumed["checkpoints"] == full["checkpoints"]

@@ -1,0 +1,47 @@
+"""``+experiment=ur3_table3`` on a tiny budget writes the Table 3 files beside the paper's rows."""
+
+import json
+
+from nrnh_torchrl.jobs import run_job
+from nrnh_torchrl.ur3.solutions import best_solution
+from tests.conftest import compose_cfg
+
+
+def test_ur3_table3_job_writes_table_and_plot(tmp_path):
+    cfg = compose_cfg([
+        "+experiment=ur3_table3",
+        "ur3_table3.seeds=[1]",
+        "ur3_table3.episodes.q_learning=8",
+        "ur3_table3.episodes.sarsa=8",
+        "ur3_table3.episodes.dqn=2",
+        "ur3_table3.episodes.deep_sarsa=2",
+        "+ur3_table3.algo_overrides.dqn.hidden_sizes=[16,16]",
+        "+ur3_table3.algo_overrides.deep_sarsa.hidden_sizes=[16,16]",
+        f"ur3_table3.output_dir={tmp_path}",
+        "train.init_random_frames=50",
+        "logger=none",
+    ])
+    out = run_job(cfg)
+    table = json.loads((tmp_path / "table3.json").read_text())
+    assert [r["method"] for r in table["rows"]] == ["q_learning", "sarsa", "dqn", "deep_sarsa"]
+    for row in table["rows"]:
+        assert {"best_episode", "best_wall_s", "points", "delta_pct", "time_default_s", "time_bspline_s"} <= set(row)
+        assert 1 <= row["best_episode"] <= row["episodes"] and 2 <= row["points"] <= 101
+    assert table["rows"][0]["episodes"] == 8 and table["rows"][2]["frames"] == 200
+    assert set(table["paper"]) == {"q_learning", "sarsa", "dqn", "deep_sarsa"}
+    md = (tmp_path / "table3.md").read_text()
+    assert "Q-Learning (paper) | 500 | (279; 04:55 h) | 63 | 2.98 %" in md and "Deep SARSA (ours, n=1)" in md
+    assert (tmp_path / "paths_3d.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert out["table_md"] == str(tmp_path / "table3.md")
+
+
+def test_best_solution_prefers_smaller_error_then_fewer_points():
+    def rec(ep, deltas, oob=False):
+        return {"episode": ep, "wall_s": float(ep), "out_of_bounds": oob, "target": [0, 0, 0],
+                "delta_pct": deltas, "path": [[i, 0, 0] for i in range(len(deltas))]}
+
+    records = [rec(1, [100, 50, 30, 20, 25]), rec(2, [100, 40, 20]), rec(3, [100, 60, 1.0], oob=True)]
+    best = best_solution(records)
+    # episode 3's 1 % point lies outside A_search; episodes 1 and 2 tie on 20 %, episode 2 gets there in 3 points
+    assert (best.episode, best.points, best.delta_pct) == (2, 3, 20.0)
+    assert best.path.tolist() == [[0, 0, 0], [1, 0, 0], [2, 0, 0]]
