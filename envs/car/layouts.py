@@ -34,7 +34,7 @@ from typing import Any
 
 import yaml
 
-LAYOUT_DIR = Path(__file__).resolve().parent / "assets" / "layouts"
+LAYOUT_DIR = Path(__file__).resolve().parents[1] / "assets" / "layouts"
 _TOP_KEYS = ("name", "arena_size", "wall_height", "wall_thickness", "block_height", "blocks", "start", "target")
 _BLOCK_KEYS = ("center", "size", "movable")
 _REGION_KEYS = ("low", "high")

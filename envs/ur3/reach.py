@@ -25,7 +25,7 @@ from envs.ur3.kinematics import UR3_HOME, DHChain, pose_at, solve_ik, walk_to
 from envs.ur3.reward import StepOutcome, UR3Reward
 from envs.ur3.workspace import SEARCH_CENTRE, SEARCH_SIZE, START, TARGET_CENTRE, TARGET_SIZE, Box, Lattice
 
-URDF = Path(__file__).resolve().parent / "assets" / "ur3.urdf"
+URDF = Path(__file__).resolve().parents[1] / "assets" / "ur3.urdf"
 TCP_LINK = 6  # the fixed tool0 link after the six revolute joints
 # action index -> unit TCP direction: +X, -X, +Y, -Y, +Z, -Z (the paper's a_t = 0..5)
 DIRECTIONS = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], dtype=float)
