@@ -1,4 +1,4 @@
-"""Compute-efficiency study on the car task (issue 7, target 5): success versus network width and training.
+"""Compute-efficiency study on the car task: success versus network width and training.
 
 For each hidden width w (actor and critics [w, w]), NRNH-AR's full tri-fold run (SSL → USL → DRL) over seeds,
 through ``+experiment=nrnh_table6`` restricted to NRNH-AR (each run an ordinary ``python train.py``), then:

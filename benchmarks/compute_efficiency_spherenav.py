@@ -1,4 +1,4 @@
-"""Compute-efficiency study on SphereNav (issue 7, target 5): success versus network width and training frames.
+"""Compute-efficiency study on SphereNav: success versus network width and training frames.
 
 Reads finished training runs (any widths and seeds, e.g. of ``+experiment=stage1_sac``) and tabulates, per hidden
 width (actor and critics [w, w]): the final deterministic evaluation success pooled over seeds (Wilson 95 %), the

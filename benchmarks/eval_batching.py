@@ -1,10 +1,10 @@
-"""Batched evaluation (issue 7, target 4): K envs per worker in lockstep against one env per worker.
+"""Batched evaluation: K envs per worker in lockstep against one env per worker.
 
 Part 1 (ratio, measured in this run): the same configuration's episodes evaluated with ``envs_per_worker`` = 1
 and = K, alternating repeats; prints env steps/s of each and their ratio. Part 2 (``--study``): the full
 generalisation study (``zero_shot``, ``warm_up``, ``stress_sweep`` at their default episode counts) through
 ``run_suites`` (evaluate.py's runner, the three suites in one pool of ``workers`` processes, warm-up tasks first),
-and its wall time against the 20-minute target.
+and its wall time against a 20-minute target.
 
     python benchmarks/eval_batching.py --checkpoint <run dir> [--episodes 24] [--k 8] [--repeats 2] [--study]
 """

@@ -1,4 +1,4 @@
-"""How step, update and evaluation costs scale with the knobs that experiments turn (issue 7, quick tables).
+"""How step, update and evaluation costs scale with the knobs that experiments turn (quick tables).
 
 Four short markdown tables, each measured in this process with alternating repeats and medians:
 
@@ -31,10 +31,6 @@ BATCHES = (64, 128, 256, 512)
 WIDTHS = (64, 128, 256)
 WORKERS = (1, 2)
 CROWDED = dict(arena_size=20.0, static_clearance=0.8, dynamic_clearance=0.8, max_steps=400)
-
-
-def median_of(fn: Callable[[], float], repeats: int) -> float:
-    return statistics.median(fn() for _ in range(repeats))
 
 
 def step_us(env_kwargs: dict, steps: int) -> float:

@@ -1,12 +1,13 @@
 """Update throughput of our SAC/TD3/DDPG learners versus plain-PyTorch updates of the same maths.
 
-Same sizes as the facts note: 31-dim observation, 2-dim action, 256x256 ReLU MLPs, batch 256, twin Q
+Sizes: 31-dim observation (SphereNav stage 1), 2-dim action, 256x256 ReLU MLPs, batch 256, twin Q
 (SAC/TD3). Every contestant samples a batch from a 100k-transition buffer and does one full update (critic,
 actor, temperature, soft target update; TD3 with policy delay 2). Contestants: ours (the learner as
-training uses it), "before" (the learner before issue 7: torchrl's loss modules called as they are, foreach
-Adam, torchrl's SoftUpdate), plain PyTorch, and with ``--sb3`` Stable-Baselines3 (``pip install -e .[bench]``;
-its ``train(gradient_steps=n)`` runs n updates in one call, which favours it). Repeats are interleaved so
-machine noise hits all alike; ratios are ours / other from the same run (higher is better).
+training uses it), "before" (the same learner without its speed-ups: torchrl's loss modules called as
+they are, foreach Adam, torchrl's SoftUpdate), plain PyTorch, and with ``--sb3`` Stable-Baselines3
+(``pip install -e .[bench]``; its ``train(gradient_steps=n)`` runs n updates in one call, which favours it).
+Repeats are interleaved so machine noise hits all alike; ratios are ours / other from the same run (higher is
+better).
 
     python benchmarks/update_throughput.py [--algos sac td3 ddpg] [--threads 1 2] [--updates 300]
                                            [--repeats 3] [--sb3]
@@ -209,7 +210,7 @@ class Ours:
         env = make_env(env_cfg, None, 0, None)
         assert env.observation_spec["observation"].shape[-1] == OBS
         parts = build_algorithm(algo_cfg, env)
-        if before:  # the learner as it was before issue 7: torchrl's losses, foreach Adam, torchrl's SoftUpdate
+        if before:  # the learner without its speed-ups: torchrl's losses, foreach Adam, torchrl's SoftUpdate
             for g in parts.groups.values():
                 group = g.optimizer.param_groups[0]
                 g.optimizer = torch.optim.Adam(group["params"], lr=group["lr"], foreach=True)

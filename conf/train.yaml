@@ -21,8 +21,8 @@ seed: 1
 # Continue an interrupted run: a run folder (its newest good checkpoint is used) or a checkpoint file.
 resume: null
 device: cpu
-# Torch intra-op threads for the learner. "auto" = 1 (one learner thread; the facts note shows 2 threads
-# competing with the simulator on 2 cores is far slower). Set an int to override.
+# Torch intra-op threads for the learner. "auto" = 1 (one learner thread: 2 threads competing with the
+# simulator on 2 cores are far slower). Set an int to override.
 threads: auto
 
 train:
@@ -56,8 +56,8 @@ obs_norm:
   enabled: true
   decay: 0.9999
   # raw: off-policy replay keeps raw observations and normalises each sampled batch with the current
-  # statistics; normalized: it keeps them as normalised when collected (the behaviour before session 4, whose
-  # batches mix statistics of different ages)
+  # statistics; normalized: it keeps them as normalised when collected, so a batch mixes statistics of
+  # different ages
   replay: raw
 
 eval:

@@ -1,4 +1,4 @@
-"""Older spelling of ``python -m envs.car.scripted``, kept so that ``python -m envs.car_scripted`` works."""
+"""``python -m envs.car_scripted``: another name for ``python -m envs.car.scripted``, which it runs."""
 
 if __name__ == "__main__":
     import runpy

@@ -4,8 +4,8 @@
 #   python train.py -m +experiment=algo_selection algo=sac,td3 \
 #       env=spherenav_controlled_static,spherenav_controlled_dynamic seed=1,2,3
 #   python -m nrnh_torchrl.spherenav.algo_selection <multirun dir>
-# The thesis does not state the training budget of these runs; total_frames is ours. 60k and 150k were too few
-# (TD3 seed 1 first reached the goal at 286k frames; README, "Algorithm selection"), so the preset trains 300k.
+# The thesis does not state the training budget of these runs; total_frames (300k) is ours (why:
+# docs/results/spherenav.md, "Algorithm selection").
 defaults:
   - override /env: spherenav_controlled_static
   - override /reward: spherenav_controlled

@@ -1,9 +1,8 @@
 # @package _global_
-# All six curriculum stages of thesis Table 5 in one unbroken run, sized for a 2-core machine (about two
-# hours): stages 1-2 at most 150k frames (issue 5's target budget), stages 3-6 at most 100k; the gate of
-# section 3.4.4 every 25k frames, so 75k is the earliest advance. Two changes from the thesis, both measured in
-# the README: 128 x 128 networks (half the update cost of 256 x 256; as good on stage 2, "Compute efficiency"),
-# and rehearsal of earlier stages on 30 % of the training episodes ("Rehearsal against forgetting").
+# All six curriculum stages of thesis Table 5 in one unbroken run, sized for a 2-core machine: stages 1-2 at
+# most 150k frames, stages 3-6 at most 100k; the gate of section 3.4.4 every 25k frames, so 75k is the earliest
+# advance. Two changes from the thesis (docs/results/spherenav.md): 128 x 128 networks (half the update cost of
+# 256 x 256) and rehearsal of earlier stages on 30 % of the training episodes (against forgetting).
 #   python train.py +experiment=curriculum_full seed=3
 # Thesis sizes instead: algo.hidden_sizes=[256,256] curriculum.rehearsal.fraction=0
 defaults:

@@ -1,6 +1,5 @@
 # @package _global_
-# Curriculum stages 1-2 of thesis Table 5 with the gate of section 3.4.4, SAC, at most 150k frames per stage
-# (issue 5's target: SR >= 0.95 in each within 150k frames). The gate, evaluation and carry-over are the
+# Curriculum stages 1-2 of thesis Table 5 with the gate of section 3.4.4, SAC, at most 150k frames per stage. The gate, evaluation and carry-over are the
 # curriculum defaults (conf/pipeline/curriculum.yaml); the minimum budget keeps Table 5's ratio (300k / 500k).
 defaults:
   - override /pipeline: curriculum

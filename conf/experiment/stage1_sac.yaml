@@ -6,7 +6,7 @@ defaults:
   - override /algo: sac
 
 algo:
-  # the same SAC maths on plain tensors, about 1.5x the updates/s of torchrl's SACLoss (issue 7)
+  # the same SAC maths on plain tensors, faster than torchrl's SACLoss (benchmarks/update_throughput.py)
   fast_losses: true
 
 train:

@@ -1,13 +1,13 @@
 # @package _global_
-# Curriculum stage 2 of thesis Table 5, forked from a stage-1 agent of
-# stage1_sac_lidar_rate_nstep3_still_align_warm20k_20hz_safe_path (curriculum.start_from=<its run>/checkpoints/
-# ckpt_0000075000.pt), with that agent's 20 Hz decisions, observation and reward (not in the thesis):
+# Curriculum stage 2 of thesis Table 5, forked from a stage-1 agent of stage1_best
+# (curriculum.start_from=<its run>/checkpoints/ckpt_0000075000.pt), with that agent's 20 Hz decisions,
+# observation and reward (not in the thesis):
 #   python train.py +experiment=stage2_from_stage1_20hz_safe_path seed=S curriculum.start_from=<checkpoint>
 # The weights, replay, observation statistics and SAC temperature carry over (the curriculum defaults); stage 2
-# runs a fixed 75 000 decisions of 0.05 s, the 150 000 thesis steps of issue 5's target, with the gate
+# runs a fixed 75 000 decisions of 0.05 s (150 000 thesis steps), with the gate
 # evaluating (and logging) on 100 episodes every 12 500 decisions.
 defaults:
-  - stage1_sac_lidar_rate_nstep3_still_align_warm20k_20hz_safe_path
+  - stage1_best
   - override /pipeline: curriculum
 
 curriculum:

@@ -2,7 +2,7 @@
 # Every configuration is `base` (the Stage-5 env, Table 5 row 5) with the listed params overridden; all five
 # varied params are written out for every row, exactly as Table 7 lists them. (The thesis text calls the
 # reference "3 static, 5 dynamic", but Table 5, Table 14 and Table 8 give Stage 5 four dynamic obstacles.)
-# `thesis` holds Table 16; its intervals correspond to n = 200 episodes (facts note), not the stated 100.
+# `thesis` holds Table 16; its intervals correspond to n = 200 episodes, not the stated 100.
 defaults:
   - /env@base: spherenav_stage5
 

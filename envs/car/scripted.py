@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 import envs  # noqa: F401  (registers CarSearch-v0)
+from envs.sim.wilson import Z95, wilson_interval
 
 # C_c -> macro action of the reactive rules: free -> forward; [0 1 0] -> left (reactive_left) or right
 # (reactive_right); [0 1 1] -> left; [1 1 0] -> right; [1 1 1] -> back.
@@ -74,11 +75,9 @@ class Ceiling:
     def rate(self) -> float:
         return self.successes / self.n
 
-    def wilson(self, z: float = 1.96) -> tuple[float, float]:
-        n, p = self.n, self.rate
-        centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-        half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-        return max(0.0, centre - half), min(1.0, centre + half)
+    def wilson(self, z: float = Z95) -> tuple[float, float]:
+        """The success rate's Wilson score interval (95 % by default)."""
+        return wilson_interval(self.successes, self.n, z)
 
 
 def run_scripted(name: str, layout: str, episodes: int, seed: int = 0, max_steps: int = 30,

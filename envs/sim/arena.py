@@ -118,8 +118,8 @@ def create_marker(
 class ObstaclePool:
     """Hands out static boxes and kinematic cylinders by size and parks them below the floor when released.
 
-    PyBullet never frees a removed body or collision shape (about 3.6 kB per create/remove cycle was measured
-    here), so rebuilding obstacles every episode would grow memory without bound over a long run. Sizes are
+    PyBullet never frees a removed body or collision shape (about 3.6 kB per create/remove
+    cycle), so rebuilding obstacles every episode would grow memory without bound over a long run. Sizes are
     keyed on a grid of ``resolution`` metres (the sampler draws sizes on the same grid) and each body is
     created once per size, then repositioned.
     """

@@ -21,8 +21,8 @@ from collections.abc import Sequence
 import numpy as np
 
 SPACING = 0.1  # m between grid nodes, in arenas up to MAX_CELLS * SPACING wide
-# larger arenas get a coarser grid, as the sweeps cost ~ cells³: 0.25 m in stage 6's 50 m arena (~0.3 s a reset,
-# against ~5 s at 0.1 m), where gaps under about two spacings may close
+# larger arenas get a coarser grid, as the sweeps cost ~ cells³: 0.25 m in stage 6's 50 m arena (a reset
+# over ten times cheaper than at 0.1 m), where gaps under about two spacings may close
 MAX_CELLS = 200
 WINDOW = 4  # nodes each side of a query point that the nearest-reachable-node search looks at first
 SEED_RADIUS = 2.5  # nodes within this many spacings of the goal start at their exact cost, not from the sweeps

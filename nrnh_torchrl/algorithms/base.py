@@ -48,7 +48,7 @@ class AlgorithmParts:
 
 
 def adam(params: object, lr: float) -> torch.optim.Adam:
-    """Adam with the fused kernel: about 2x faster than foreach per step on these CPUs (issue 7)."""
+    """Adam with the fused kernel (faster per step than foreach on CPU; see benchmarks/update_throughput.py)."""
     return torch.optim.Adam(params, lr=float(lr), fused=True)
 
 

@@ -1,13 +1,13 @@
-"""Tensor-level forward passes for torchrl's SAC, TD3 and DDPG losses (issue 7: learner speed).
+"""Tensor-level forward passes for torchrl's SAC, TD3 and DDPG losses, for learner speed.
 
 torchrl's loss modules rebuild TensorDicts and swap parameters into modules (``to_module``) several times per
-call; for 256x256 MLPs on a 2-core CPU that bookkeeping cost about a third of an update. The functions here
+call; for 256x256 MLPs on a CPU that bookkeeping is a large share of an update. The functions here
 compute the same maths (same terms, same reductions, same random draws in the same order) directly on the
 loss module's own parameter tensors, so optimisers, soft target updates and checkpoints are untouched.
 
 Only the losses whose optimiser group is due are computed: TD3's actor loss is skipped on the updates where
 the policy delay keeps the actor still (torchrl computes and discards it), which changes nothing since its
-gradient was never used. ``tests/test_fast_losses.py`` checks every value and gradient against torchrl's.
+gradient is not used. ``tests/core/test_fast_losses.py`` checks every value and gradient against torchrl's.
 """
 
 from __future__ import annotations
@@ -61,8 +61,8 @@ def _critic(params: TensorDictBase, network: nn.Module) -> Layers:
 class _SafeTanh(torch.autograd.Function):
     """tanh clamped one float resolution inside ±1, with the unclamped tanh derivative at the clamped output:
     torchrl's ``safetanh_noeps``, bit for bit. A ``ctx``-style Function, because torch binds the arguments of
-    the ``setup_context`` style (torchrl's) through ``inspect.signature`` on every call: about 0.1 ms per SAC
-    update of a small network."""
+    the ``setup_context`` style (torchrl's) through ``inspect.signature`` on every call, a noticeable cost in
+    each SAC update of a small network."""
 
     @staticmethod
     def forward(ctx: torch.autograd.function.FunctionCtx, u: Tensor) -> Tensor:  # noqa: D102
@@ -103,8 +103,8 @@ def _unbind(layers: Layers) -> list[tuple]:
 def _mlp_stack(layers: Layers, x: Tensor) -> Tensor:
     """N stacked ReLU MLPs (weights [N, out, in]) on a shared input [B, in] -> [N, B, out].
 
-    Each net runs on ``unbind`` views of the stacked parameters. One ``baddbmm`` per layer was no faster with
-    1 thread and slower with 2 threads on a busy machine (issue 7 measurements).
+    Each net runs on ``unbind`` views of the stacked parameters. One ``baddbmm`` per layer is no
+    faster with 1 thread and slower with 2 threads when the other core is busy.
     """
     per_net = _unbind(layers)
     return torch.stack([_mlp(_net(per_net, i), x) for i in range(len(layers[0][0]))])

@@ -27,7 +27,7 @@ def build_sac(cfg: Mapping, env: EnvBase) -> AlgorithmParts:
         alpha_init=float(cfg.get("alpha_init", 1.0)),
         target_entropy=target_entropy if target_entropy == "auto" else float(target_entropy),
         action_spec=env.action_spec,
-        deactivate_vmap=True,  # ~10% faster on these CPUs (facts note)
+        deactivate_vmap=True,  # a plain loop over the Q nets is faster than vmap on CPU
     )
     loss.make_value_estimator(ValueEstimators.TD0, gamma=float(cfg["gamma"]))
     groups = {

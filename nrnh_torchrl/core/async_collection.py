@@ -1,4 +1,4 @@
-"""Collection in its own process, so env stepping and gradient updates use both cores (issue 7, opt-in).
+"""Collection in its own process, so env stepping and gradient updates use both cores (opt-in).
 
 ``train.async_collection: true`` makes :class:`nrnh_torchrl.core.offpolicy.OffPolicyPhase` take its batches from
 :func:`async_batches`: a spawned worker builds its own training env from a picklable factory, runs a torchrl
@@ -6,14 +6,14 @@
 statistics, which the main process's training env adopts for evaluation and checkpoints) through a queue of
 one. The first batch travels pickled; the main process then allocates a shared-memory batch of its structure
 (:data:`SLOTS`) and hands it to the worker, which from then on writes each batch into it and sends only its
-index: pickling a 50-frame batch cost the main process about 4 ms, a copy out of shared memory 0.1 ms. After
+index: pickling a batch costs the main process many times more than a copy out of shared memory. After
 the loop has finished with a batch, the main process copies the current policy weights and buffers into
 shared memory. The worker waits until the main process has copied the previous batch out of the slot, picks
 up the newest weights, and only then collects the next batch, so the policy that collects is at most one
-batch behind the learner, the least lag that still overlaps collection with updates (until session 28 the
-worker collected ahead into a second slot and the queue, two batches behind). The lag slows learning while the
-policy still changes fast (``benchmarks/policy_lag.py``; README "Both cores in training"). Runs are not
-bit-reproducible in this mode (the worker's env RNG is not checkpointed). Sync mode (the default) is unchanged.
+batch behind the learner, the least lag that still overlaps collection with updates. The lag slows learning
+while the policy still changes fast (``benchmarks/policy_lag.py``; README "Both cores in training"). Runs are
+not bit-reproducible in this mode (the worker's env RNG is not checkpointed). Sync mode (the default) collects
+in the main process.
 """
 
 from __future__ import annotations

@@ -41,7 +41,7 @@ REPLAY_MODES = ("raw", "normalized")
 def raw_replay(obs_norm: Mapping | None) -> bool:
     """Whether replay should hold raw observations, normalised when sampled (``obs_norm.replay: raw``).
 
-    Running statistics drift while an agent learns (on SphereNav stage 1 the goal-distance mean moved from 3.0
+    Running statistics drift while an agent learns (on SphereNav stage 1 the goal-distance mean moves from about 3.0
     to 3.8 between 100k and 150k frames). Observations normalised at collection time and kept in a replay
     buffer then mean different things in one batch; storing raw ones and normalising at sample time with the
     current statistics keeps every batch consistent with what the policy now sees.

@@ -51,9 +51,12 @@ class Learner:
         }
 
     def load_state_dict(self, state: dict) -> None:
+        """Load weights, optimiser moments and the update count. A state saved to act only (a zoo agent that no
+        suite fine-tunes) has no ``optimizers``: the optimisers then start fresh."""
         self.parts.loss.load_state_dict(state["loss"])
         for name, g in self.parts.groups.items():
-            g.optimizer.load_state_dict(state["optimizers"][name])
+            if "optimizers" in state:
+                g.optimizer.load_state_dict(state["optimizers"][name])
         self.updates = int(state["updates"])
 
 

@@ -94,7 +94,7 @@ def finished_episodes(batch: TensorDictBase, term_names: list[str]) -> list[Epis
 
 
 def make_replay(algo: Mapping) -> TensorDictReplayBuffer:
-    """Uniform replay (the prioritized samplers need torchrl's C++ extension, which does not load here)."""
+    """Uniform replay (the prioritized samplers need torchrl's C++ extension, which is not always available)."""
     return TensorDictReplayBuffer(
         storage=LazyTensorStorage(int(algo["buffer_size"])),
         sampler=RandomSampler(),
@@ -106,9 +106,8 @@ def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBa
     """``replay.sample`` for the plain uniform buffer of :func:`make_replay`, without its per-call bookkeeping.
 
     Draws the indices with the storage's own generator call (so the same seed gives the same batches as
-    ``replay.sample()``) and indexes the stored leaves directly: about 0.1 ms instead of 0.2-0.6 ms per
-    batch here (issue 7). Any other buffer (another sampler, transforms, a non-tensor storage) gets
-    ``replay.sample`` itself.
+    ``replay.sample()``) and indexes the stored leaves directly, several times faster than ``replay.sample()``.
+    Any other buffer (another sampler, transforms, a non-tensor storage) gets ``replay.sample`` itself.
     """
     storage = replay._storage
     transform = replay._transform
@@ -131,7 +130,7 @@ def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBa
         if cache[0] is not data:
             cache[0], cache[1] = data, tuple(data.items(True, True))
         index = storage._rand_given_ndim(batch_size)
-        # index_select: the same rows as leaf[index] at about half the cost (24 against 57 µs for a batch here)
+        # index_select: the same rows as leaf[index] at lower cost
         return TensorDict({key: leaf.index_select(0, index) for key, leaf in cache[1]}, batch_size=[batch_size])
 
     return sample
@@ -140,7 +139,7 @@ def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBa
 def normalizing_sampler(sample: Callable[[], TensorDictBase], env: EnvBase) -> Callable[[], TensorDictBase]:
     """``sample`` with both observations of each batch normalised by ``env``'s current running statistics.
 
-    The statistics are read from the normaliser's leaf tensors (:func:`loc_scale`, 0.2 ms less per batch than its
+    The statistics are read from the normaliser's leaf tensors (:func:`loc_scale`, cheaper per batch than its
     ``loc`` / ``scale`` properties, the same values).
     """
     norm = obs_normalizer(env)

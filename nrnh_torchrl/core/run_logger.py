@@ -36,10 +36,6 @@ class MetricLogger:
             if self.backend is not None:
                 self.backend.log_scalar(key, value, step=step)
 
-    def log_config(self, config: Mapping) -> None:
-        if self.backend is not None:
-            self.backend.log_hparams(dict(config))
-
     def close(self) -> None:
         experiment = getattr(self.backend, "experiment", None)
         finish = getattr(experiment, "finish", None)

@@ -1,7 +1,7 @@
-"""Running observation statistics at the cost of a few tensor ops per step (issue 7).
+"""Running observation statistics at the cost of a few tensor ops per step.
 
-torchrl's ``VecNormV2`` does its update and normalisation through TensorDict operations: about 0.6 ms per env
-step here, more than the PyBullet step itself (0.25 ms) and a fifth of a 64 x 64 SAC update. For the one case
+torchrl's ``VecNormV2`` does its update and normalisation through TensorDict operations, which cost more per env
+step than the PyBullet step itself. For the one case
 every training env of this project uses (one observation key, one env, statistics on the CPU),
 :class:`LeanVecNorm` does the same arithmetic on the stored leaf tensors directly. The results are
 bit-identical (a test steps both side by side), and so are the state dict, checkpoints and every

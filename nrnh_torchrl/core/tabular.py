@@ -232,3 +232,20 @@ def run_tabular(plain: dict, run_dir: Path, resume: dict | None) -> dict:
         if job is not None:
             job.close()
 
+
+def evaluate_saved(state: Mapping, episodes: int, seed: int) -> dict:
+    """Greedy episodes of a saved Q-table (a tabular checkpoint's state) on the env it was trained on.
+
+    The first reset is seeded with ``seed``; later resets draw on from it, as the run's own evaluation does.
+    """
+    plain = state["config"]
+    env = make_gym_env(plain["env"], plain.get("reward"))
+    try:
+        _check_spaces(env, plain["env"]["name"])
+        algo = plain["algo"]
+        agent = TabularAgent(algo["method"], env.action_space.n, algo["alpha"], algo["gamma"], algo.get("q_init", 0.0))
+        agent.load_state_dict(state["q_table"])
+        eps = [run_episode(env, agent, 0.0, None, learn=False, seed=seed if i == 0 else None) for i in range(episodes)]
+    finally:
+        env.close()
+    return {**summarize(eps), "outcomes": [e.outcome for e in eps]}

@@ -1,6 +1,5 @@
-"""Older spelling of ``python -m nrnh_torchrl.studies.action_landscape``.
-
-Kept so that ``python -m nrnh_torchrl.evaluation.action_landscape`` keeps working.
+"""``python -m nrnh_torchrl.evaluation.action_landscape``: another name for
+``python -m nrnh_torchrl.studies.action_landscape``, which it runs.
 """
 
 if __name__ == "__main__":

@@ -1,6 +1,5 @@
-"""Older spelling of ``python -m nrnh_torchrl.spherenav.algo_selection``.
-
-Kept so that ``python -m nrnh_torchrl.evaluation.algo_selection`` keeps working.
+"""``python -m nrnh_torchrl.evaluation.algo_selection``: another name for
+``python -m nrnh_torchrl.spherenav.algo_selection``, which it runs.
 """
 
 if __name__ == "__main__":

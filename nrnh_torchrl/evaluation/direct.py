@@ -1,7 +1,7 @@
 """Evaluation episodes stepped on the gymnasium env directly, with the same policy module.
 
-A TorchRL rollout of one env spends most of each step in wrapper and TensorDict bookkeeping (measured
-here: about 4 ms per step against 0.6 ms for the simulator itself). Evaluation needs none of it: the
+A TorchRL rollout of one env spends most of each step in wrapper and TensorDict bookkeeping (several
+times the simulator's own step time). Evaluation needs none of it: the
 policy sees the observation normalised by the frozen training statistics, and the episode's outcome
 comes from ``info``. Same policy, same statistics, same env: only the plumbing is skipped.
 """

@@ -1,6 +1,5 @@
-"""Older spelling of ``python -m nrnh_torchrl.studies.hard_episodes``.
-
-Kept so that ``python -m nrnh_torchrl.evaluation.hard_episodes`` keeps working.
+"""``python -m nrnh_torchrl.evaluation.hard_episodes``: another name for
+``python -m nrnh_torchrl.studies.hard_episodes``, which it runs.
 """
 
 if __name__ == "__main__":

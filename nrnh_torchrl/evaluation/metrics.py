@@ -1,28 +1,15 @@
-"""Episode outcomes and their aggregates. Binary rates carry 95 % Wilson score intervals (thesis §3.5.4)."""
+"""Episode outcomes and their aggregates. Binary rates carry 95 % Wilson score intervals (thesis §3.5.4,
+:mod:`envs.sim.wilson`)."""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
-Z95 = 1.959963984540054
+from envs.sim.wilson import Z95, wilson_interval
 
-
-def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
-    """Wilson score interval for a binomial proportion; (0, 1) when n == 0 (nothing is known)."""
-    if n < 0 or successes < 0 or successes > n:
-        raise ValueError(f"need 0 <= successes <= n, got successes={successes}, n={n}")
-    if n == 0:
-        return 0.0, 1.0
-    p = successes / n
-    denom = 1.0 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
-    # exact bounds at the edges (the formula gives them up to rounding, e.g. 3e-18 for 0 successes)
-    lo = 0.0 if successes == 0 else max(0.0, centre - half)
-    hi = 1.0 if successes == n else min(1.0, centre + half)
-    return lo, hi
+__all__ = ["Z95", "Episode", "outcome_of", "pooled_successes", "summarize", "wilson_interval"]
 
 
 def pooled_successes(rows: Sequence[Mapping], rate: str = "success_rate") -> tuple[int, int, float, float]:
@@ -63,6 +50,3 @@ def summarize(episodes: Sequence[Episode]) -> dict:
         out["mean_reward_terms"] = {k: sum(e.terms[k] for e in episodes) / n for k in episodes[0].terms}
     return out
 
-
-def episode_dicts(episodes: Sequence[Episode]) -> list[dict]:
-    return [asdict(e) for e in episodes]

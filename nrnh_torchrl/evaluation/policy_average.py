@@ -1,6 +1,5 @@
-"""Older spelling of ``python -m nrnh_torchrl.studies.policy_average``.
-
-Kept so that ``python -m nrnh_torchrl.evaluation.policy_average`` keeps working.
+"""``python -m nrnh_torchrl.evaluation.policy_average``: another name for
+``python -m nrnh_torchrl.studies.policy_average``, which it runs.
 """
 
 if __name__ == "__main__":

@@ -22,6 +22,8 @@ from nrnh_torchrl.core.envs import make_env, make_gym_env, obs_normalizer, rewar
 from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner
 from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection, selection_policy
+from nrnh_torchrl.zoo.manifest import is_zoo
+from nrnh_torchrl.zoo.manifest import resolve as resolve_zoo
 
 
 @dataclass(frozen=True)
@@ -42,13 +44,17 @@ class LoadedCheckpoint:
     @cached_property
     def observation_layout(self) -> tuple[tuple[int, ...], tuple | None]:
         """Observation shape and feature list of the env it was trained on (built once, briefly)."""
-        return _observation_layout(self.config["env"], self.config.get("reward"))
+        return observation_layout(self.config["env"], self.config.get("reward"))
 
 
 def resolve_checkpoint(target: str | Path | None) -> LoadedCheckpoint:
-    """``checkpoint=``: a checkpoint file, or a run folder whose newest good checkpoint is taken."""
+    """``checkpoint=``: a checkpoint file, a run folder whose newest good checkpoint is taken, or ``zoo:<name>`` (a
+    shipped agent, its files verified against the zoo manifest)."""
     if target is None or str(target) == "":
-        raise CheckpointError("checkpoint=null: give a checkpoint file or a run folder (checkpoint=<path>)")
+        raise CheckpointError("checkpoint=null: give a checkpoint file, a run folder or zoo:<name> (checkpoint=<path>)")
+    if is_zoo(str(target)):
+        _, path = resolve_zoo(str(target), kinds=("offpolicy",))
+        return LoadedCheckpoint(path, load_checkpoint(path))
     path = Path(target).expanduser()
     trifold_dir = path if path.is_dir() else path.parent.parent
     if (trifold_dir / "trifold_config.json").is_file():
@@ -71,7 +77,7 @@ def resolve_checkpoint(target: str | Path | None) -> LoadedCheckpoint:
     return LoadedCheckpoint(path, state)
 
 
-def _observation_layout(env_cfg: Mapping, reward_cfg: Mapping | None) -> tuple[tuple[int, ...], tuple | None]:
+def observation_layout(env_cfg: Mapping, reward_cfg: Mapping | None) -> tuple[tuple[int, ...], tuple | None]:
     """Observation shape and (for SphereNav) feature list and frame of an env config, from a briefly built env.
 
     The frame is part of the layout: a goal-frame policy on world-frame observations of the same shape would
@@ -91,7 +97,7 @@ def _observation_layout(env_cfg: Mapping, reward_cfg: Mapping | None) -> tuple[t
 def check_compatible(ckpt: LoadedCheckpoint, env_cfg: Mapping) -> None:
     """Raise CheckpointError when ``env_cfg`` observes differently from the env the checkpoint was trained on."""
     trained_shape, trained_features = ckpt.observation_layout
-    shape, features = _observation_layout(env_cfg, ckpt.config.get("reward"))
+    shape, features = observation_layout(env_cfg, ckpt.config.get("reward"))
     name = env_cfg.get("name", env_cfg.get("id"))
     if shape != trained_shape:
         raise CheckpointError(f"checkpoint {ckpt.path} was trained on observations of shape {trained_shape}; "

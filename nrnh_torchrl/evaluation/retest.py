@@ -1,6 +1,5 @@
-"""Older spelling of ``python -m nrnh_torchrl.studies.retest``.
-
-Kept so that ``python -m nrnh_torchrl.evaluation.retest`` keeps working.
+"""``python -m nrnh_torchrl.evaluation.retest``: another name for
+``python -m nrnh_torchrl.studies.retest``, which it runs.
 """
 
 if __name__ == "__main__":

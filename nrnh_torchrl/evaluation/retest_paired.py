@@ -1,6 +1,5 @@
-"""Older spelling of ``python -m nrnh_torchrl.studies.retest_paired``.
-
-Kept so that ``python -m nrnh_torchrl.evaluation.retest_paired`` keeps working.
+"""``python -m nrnh_torchrl.evaluation.retest_paired``: another name for
+``python -m nrnh_torchrl.studies.retest_paired``, which it runs.
 """
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import set_threads
 from nrnh_torchrl.core.run_logger import hydra_run_dir, make_logger
 from nrnh_torchrl.evaluation.config_eval import EvalTask, WarmUpTask, run_evaluation_task
@@ -24,9 +24,11 @@ from nrnh_torchrl.evaluation.critic_guided import ActionSelection
 from nrnh_torchrl.evaluation.failures import FailureRules
 from nrnh_torchrl.evaluation.identity import evaluation_identity
 from nrnh_torchrl.evaluation.parallel import map_tasks, resolve_workers
-from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, check_compatible, resolve_checkpoint
+from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, check_compatible, observation_layout, resolve_checkpoint
 from nrnh_torchrl.evaluation.report import phases, write_report
 from nrnh_torchrl.evaluation.suites import EVAL_SEED_BASE, Suite, expand_suite
+from nrnh_torchrl.zoo.manifest import entry as zoo_entry
+from nrnh_torchrl.zoo.manifest import is_zoo
 
 log = logging.getLogger(__name__)
 WARM_UP_KEYS = ("gradient_steps", "replay_start", "fill_frames", "utd_ratio", "frames_per_batch", "update_obs_norm",
@@ -77,7 +79,26 @@ class _Prepared:
     out_dir: Path
 
 
+def _refuse_foreign_zoo_agent(cfg: Mapping, target: str) -> None:
+    """A shipped agent that is not an off-policy SphereNav agent (a car or UR3 agent): one line naming the
+    observation it reads and the one the suite's envs give, before any worker starts."""
+    found = zoo_entry(target)
+    if found.kind == "offpolicy":
+        return
+    try:
+        suite = expand_suite(cfg["suite"], cfg["seed"], cfg.get("episodes"), cfg.get("only"), cfg.get("env_params"),
+                             checkpoint_env=None)
+        shape = f"shape {observation_layout(suite.entries[0].env, None)[0]}" if suite.entries else "no envs"
+    except (ConfigError, KeyError, TypeError, ValueError):
+        shape = "SphereNav observations"
+    raise CheckpointError(f"checkpoint={target} is a {found.record.get('work')} {found.kind} agent reading "
+                          f"observations {found.record.get('observation')}; suite {cfg['suite'].get('name')}'s envs "
+                          f"give {shape}")
+
+
 def _prepare(cfg: Mapping, out_dir: Path, fine_tune: FineTune | None) -> _Prepared:
+    if is_zoo(str(cfg.get("checkpoint"))):
+        _refuse_foreign_zoo_agent(cfg, str(cfg["checkpoint"]))
     ckpt = resolve_checkpoint(cfg.get("checkpoint"))
     suite = expand_suite(cfg["suite"], cfg["seed"], cfg.get("episodes"), cfg.get("only"), cfg.get("env_params"),
                          checkpoint_env=ckpt.config["env"])

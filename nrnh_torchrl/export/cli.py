@@ -12,6 +12,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from nrnh_torchrl.core.errors import CheckpointError, ConfigError
+from nrnh_torchrl.zoo.manifest import is_zoo
 
 USAGE = ("usage: python -m nrnh_torchrl.export checkpoint=<ckpt file | run dir | perception dir> [out=<dir>] "
          "[quantize=true|false] [decisions=1000] [real=<n>] [seed=0] [actor=<file>] [vector=onehot|probs] "
@@ -79,11 +80,29 @@ def is_perception_dir(path: Path) -> bool:
     return path.is_dir() and (path / "cnn2.pt").exists()
 
 
+def zoo_options(opts: dict) -> dict:
+    """``checkpoint=zoo:<name>``: the entry's verified files (a tri-fold car agent exports its CNN1 / CNN2 with its
+    actor); the export goes to ``outputs/export/<name>`` unless ``out=`` says otherwise, never into ``zoo/``."""
+    from nrnh_torchrl.zoo.manifest import resolve
+
+    entry, agent = resolve(opts["checkpoint"])
+    out = {**opts, "out": opts.get("out", str(Path("outputs") / "export" / entry.name))}
+    if entry.kind == "trifold":
+        entry.path("cnn1"), entry.path("cnn2")
+        return {**out, "checkpoint": str(agent.parent), "actor": opts.get("actor", str(agent))}
+    if entry.kind != "offpolicy":
+        raise ConfigError(f"checkpoint=zoo:{entry.name} is a {entry.kind} agent; the export takes off-policy and "
+                          "tri-fold agents")
+    return {**out, "checkpoint": str(agent)}
+
+
 def run_export(opts: dict) -> dict:
     """Dispatch parsed options to the policy or the car export; returns the report."""
     from nrnh_torchrl.export.car import load_actor
     from nrnh_torchrl.export.run import export_car, export_policy
 
+    if is_zoo(opts["checkpoint"]):
+        opts = zoo_options(opts)
     target = Path(opts["checkpoint"]).expanduser()
     common = {"decisions": opts.get("decisions", 1000), "quantize": opts.get("quantize", False),
               "seed": opts.get("seed", 0)}

@@ -55,7 +55,7 @@ def tanh_gaussian_mode(actor: ProbabilisticActor, action_spec: TensorSpec) -> Te
     """The deterministic action of :func:`tanh_gaussian_actor` without building a distribution per step.
 
     TanhNormal's deterministic sample is tanh(loc) mapped to the bounds, so evaluation runs the shared
-    parameter network and a TanhModule on ``loc`` (same weights, about 3x cheaper per decision here).
+    parameter network and a TanhModule on ``loc`` (same weights, several times cheaper per decision).
     """
     return TensorDictSequential(
         actor.module[0],

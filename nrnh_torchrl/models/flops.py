@@ -3,7 +3,7 @@
 Counts the layers that dominate these networks — ``nn.Linear`` (2·in·out per sample) and ``nn.Conv2d``
 (2·(C_in/groups)·k_h·k_w per output element) — with forward hooks on one real forward pass, so shapes that
 depend on the input (a CNN's flattened size) come out right. Activations, pooling and biases are ignored
-(under 1 % here); a FLOP is one multiply or one add.
+(under 1 % of these networks' count); a FLOP is one multiply or one add.
 """
 
 from __future__ import annotations

@@ -235,3 +235,24 @@ def _run_phases(plain: dict, run_dir: Path, done: list[Path], phases: list[str],
     write_summary(run_dir, summary)
     print(phase_table(summary), flush=True)
     return summary
+
+
+
+def evaluate_saved_agent(state: Mapping, cnn2: Path | None, episodes: int, seed: int) -> dict:
+    """Deterministic episodes of a saved tri-fold agent (the state of ``phases/<n>_drl.pt`` with NRNH-AR's DRL
+    loss), with CNN2 (the weights at ``cnn2``) classifying the views in the loop, or the simulator's collision case
+    when ``cnn2`` is None. The episodes are those of :func:`evaluate_car` from ``seed``."""
+    plain = state["config"]
+    algo = plain["algo"]
+    if "nets" not in state:
+        raise ConfigError("the saved phase holds no tri-fold networks (it was written by a stock DRL phase)")
+    env_cfg = car_env_config(plain["env"], algo.get("action_space", "continuous"), cnn2)
+    env = make_car_env(env_cfg, plain.get("reward"), seed, cnn2)
+    try:
+        nets = build_twin_nets(env.action_spec, algo["hidden_sizes"], env.fake_tensordict())
+        nets.load_state_dict(state["nets"])
+        spec = {**plain["pipeline"]["drl"], "actions": list(plain["env"]["params"]["actions"])}
+        parts = phase_parts("drl", spec, nets, algo, env, case_key(cnn2), pretrained=True)
+        return evaluate_car(env, parts.eval_policy, episodes, seed, outcomes=True)
+    finally:
+        env.close()

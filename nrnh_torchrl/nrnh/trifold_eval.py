@@ -28,8 +28,10 @@ def car_episode(td: TensorDictBase) -> Episode:
                    outcome="success" if success else "timeout", terms={"collisions": float(collisions)})
 
 
-def evaluate_car(env: EnvBase, policy: TensorDictModuleBase, episodes: int, seed: int) -> dict:
-    """``episodes`` deterministic episodes from ``seed`` (random starts, so they differ), summarised."""
+def evaluate_car(env: EnvBase, policy: TensorDictModuleBase, episodes: int, seed: int,
+                 outcomes: bool = False) -> dict:
+    """``episodes`` deterministic episodes from ``seed`` (random starts, so they differ), summarised; with
+    ``outcomes`` also each episode's outcome in order."""
 
     def play(e: EnvBase) -> Episode:
         return car_episode(e.rollout(MAX_EVAL_STEPS, policy=policy, break_when_any_done=True,
@@ -39,6 +41,8 @@ def evaluate_car(env: EnvBase, policy: TensorDictModuleBase, episodes: int, seed
     out = summarize(eps)
     out.pop("mean_reward_terms", None)
     out["mean_collisions"] = statistics.fmean(e.terms["collisions"] for e in eps) if eps else 0.0
+    if outcomes:
+        out["outcomes"] = [e.outcome for e in eps]
     return out
 
 

@@ -1,7 +1,7 @@
 # The dynamic arena (NRNH-AR §3.2, Figs. 9–10): arena (a) with its barrier in two parts and one more block
 # above it; the scripted operator (env param `operator`) shifts the movable ones during the episode, and the
 # part marked movable: false stays put. Measured ceilings with the default operator, 30 steps: memoryless rule
-# of C_c 98 %, safe-random 96 %, random 32 % (n = 100 each). The first session's 2 × 2 m dynamic maze is
+# of C_c 98 %, safe-random 96 %, random 32 % (n = 100 each). A larger 2 × 2 m dynamic maze is
 # `car_maze_dynamic`. Format: envs/car/layouts.py.
 name: car_dynamic
 arena_size: 1.6

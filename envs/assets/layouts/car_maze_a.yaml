@@ -1,6 +1,6 @@
-# A harder 2 × 2 m maze (the first session's static arena (a); `env.params.layout=car_maze_a`): the target sits
-# behind barriers in the far corner, and a memoryless agent of C_c reaches it in only ~20 % of 30-step episodes
-# (`python -m envs.car.scripted car_maze_a`), so it is no longer the Table-6 arena.
+# A harder 2 × 2 m maze (`env.params.layout=car_maze_a`): the target sits behind barriers in the far corner,
+# and a memoryless agent of C_c reaches it in only ~20 % of 30-step episodes
+# (`python -m envs.car.scripted car_maze_a`), so it is not the Table-6 arena (that is car_static_a).
 # Format: envs/car/layouts.py.
 name: car_maze_a
 arena_size: 2.0

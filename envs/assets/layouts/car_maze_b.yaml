@@ -1,6 +1,6 @@
-# The first session's arena (b) (`env.params.layout=car_maze_b`; our design, see car_static_a.yaml): a corridor that bends twice, the start
+# A harder 2 × 2 m maze (`env.params.layout=car_maze_b`; our design, see car_static_a.yaml): a corridor that bends twice, the start
 # and the target at its two ends. Scripted ceilings (`python -m envs.car.scripted`):
-# no scripted policy finds the target in 30 steps (0 of 100 each), hence the new (b) and (c). Format: envs/car/layouts.py.
+# no scripted policy finds the target in 30 steps (0 of 100 each), so arena (b) of Table 6 is car_static_b. Format: envs/car/layouts.py.
 name: car_maze_b
 arena_size: 2.0
 wall_height: 0.30

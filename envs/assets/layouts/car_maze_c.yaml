@@ -1,6 +1,6 @@
-# The first session's arena (c) (`env.params.layout=car_maze_c`; our design, see car_static_a.yaml): a cluttered room of short blocks with
+# A harder 2 × 2 m maze (`env.params.layout=car_maze_c`; our design, see car_static_a.yaml): a cluttered room of short blocks with
 # two start areas and two target areas. Scripted ceilings (`python -m envs.car.scripted`):
-# memoryless rules 12-18 %, random actions 11 % (n = 100), hence the new (b) and (c). Format: envs/car/layouts.py.
+# memoryless rules 12-18 %, random actions 11 % (n = 100), so arena (c) of Table 6 is car_static_c. Format: envs/car/layouts.py.
 name: car_maze_c
 arena_size: 2.0
 wall_height: 0.30

@@ -1,4 +1,4 @@
-# The first session's 2 × 2 m dynamic maze (`env=car_dynamic env.params.layout=car_maze_dynamic`): movable blocks that the scripted operator (env param `operator`)
+# A larger 2 × 2 m dynamic maze (`env=car_dynamic env.params.layout=car_maze_dynamic`): movable blocks that the scripted operator (env param `operator`)
 # rearranges during the episode; the two blocks marked movable: false stay put. Format: envs/car/layouts.py.
 name: car_maze_dynamic
 arena_size: 2.0

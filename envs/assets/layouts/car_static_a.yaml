@@ -4,7 +4,7 @@
 # corner facing the barrier, the corridor under it leads right, and the cube stands beyond the barrier's end.
 # Measured ceilings, 30 steps (`python -m envs.car.scripted car_static_a --episodes 100`): a memoryless rule of
 # C_c (forward while free, turn right when both sides are free) 97 %, SSL's safe-random actions 97 %, uniformly
-# random actions 36 %. The first session's harder 2 × 2 m maze is `car_maze_a`. Format: envs/car/layouts.py.
+# random actions 36 %. A harder 2 × 2 m maze is `car_maze_a`. Format: envs/car/layouts.py.
 name: car_static_a
 arena_size: 1.6
 wall_height: 0.30

@@ -1,7 +1,7 @@
 # Static arena (b) of NRNH-AR Fig. 7 (our design): arena (a) mirrored left to right, so the barrier hangs from
 # the right wall and the search turns left instead of right (a policy trained on (a) must learn again, as in the
 # paper, where (b) and (c) train their own DRL phase). Ceilings, 30 steps, n = 100: memoryless rule (left when both
-# sides are free) 99 %, safe-random 98 %, random 44 %. The first session's (b) is `car_maze_b`.
+# sides are free) 99 %, safe-random 98 %, random 44 %. A harder 2 × 2 m (b) is `car_maze_b`.
 # Format: envs/car/layouts.py.
 name: car_static_b
 arena_size: 1.6

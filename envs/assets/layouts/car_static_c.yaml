@@ -1,7 +1,7 @@
 # Static arena (c) of NRNH-AR Fig. 7 (our design): arena (a) turned a quarter turn anticlockwise — the barrier
 # stands up from the bottom wall, the car starts in the lower-right corner facing it and the cube waits beyond
-# its top end. Ceilings, 30 steps, n = 100: memoryless rule 99 %, safe-random 98 %, random 51 %. The first
-# session's (c) is `car_maze_c`. Format: envs/car/layouts.py.
+# its top end. Ceilings, 30 steps, n = 100: memoryless rule 99 %, safe-random 98 %, random 51 %. A harder
+# 2 × 2 m (c) is `car_maze_c`. Format: envs/car/layouts.py.
 name: car_static_c
 arena_size: 1.6
 wall_height: 0.30

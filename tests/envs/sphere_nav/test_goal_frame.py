@@ -72,20 +72,11 @@ def test_frame_is_part_of_the_checkpoint_layout(tmp_path):
     """A goal-frame checkpoint is refused on a world-frame env of the same shape, and accepted on its own."""
     from nrnh_torchrl.evaluation.policy_io import LoadedCheckpoint, check_compatible
 
-    cfg = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k_goalframe"])
+    cfg = compose_cfg(["+experiment=stage1_best", "env.params.frame=goal",
+                       "env.params.observation=[lidar,lidar_rate,velocity,goal_dist]"])
     env_cfg = {"id": cfg.env.id, "name": "stage1", "params": dict(cfg.env.params)}
     ckpt = LoadedCheckpoint(tmp_path / "ckpt.pt", {"config": {"env": env_cfg, "reward": None}})
     check_compatible(ckpt, env_cfg)
     world = {**env_cfg, "params": {**env_cfg["params"], "frame": "world"}}
     with pytest.raises(CheckpointError, match="frame=goal"):
         check_compatible(ckpt, world)
-
-
-def test_goalframe_preset_only_turns_the_frame_and_drops_constant_features():
-    base = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k"])
-    turned = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k_goalframe"])
-    assert (base.env.params.frame, turned.env.params.frame) == ("world", "goal")
-    assert list(turned.env.params.observation) == ["lidar", "lidar_rate", "velocity", "goal_dist"]
-    turned.env.params.frame = "world"
-    turned.env.params.observation = base.env.params.observation
-    assert turned == base

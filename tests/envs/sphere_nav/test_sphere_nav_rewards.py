@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from envs.sim.client import TIMESTEP
-from envs.sphere_nav.presets import REWARDS, resolve_config
+from envs.sphere_nav.presets import REWARDS
 from envs.sphere_nav.rewards import TERMS, RewardState, WeightedReward, build_term
 from tests.conftest import compose_cfg
 
@@ -62,30 +62,13 @@ def test_alignment_min_speed_withholds_the_bonus_from_a_near_still_robot():
     assert term("alignment", min_speed=0.16)(state(velocity_x=0.2, goal_dir_x=1.0)) == pytest.approx(1.0)
 
 
-def test_still_align_preset_gates_alignment_at_the_stall_speed():
+def test_best_stage1_preset_gates_alignment_at_the_stall_speed():
     """The preset's speed is the stall term's distance per env step: the bonus stops where the stall penalty starts."""
-    cfg = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
+    cfg = compose_cfg(["+experiment=stage1_best"])
     terms = cfg.reward.terms
-    step_s = resolve_config(preset=cfg.env.params.preset).substeps * TIMESTEP  # the env this preset trains on
+    step_s = cfg.env.params.substeps * TIMESTEP  # the 20 Hz env this preset trains on
     assert terms.alignment.min_speed == pytest.approx(terms.stall.threshold / step_s)
-    assert cfg.algo.n_step == 3 and terms.alignment.weight == 0.2
-
-
-def test_warm20k_preset_only_lengthens_the_random_warm_up():
-    """Equal to the gated preset in everything else, so the gate test above covers its reward too."""
-    base = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align"])
-    warm = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k"])
-    assert (base.train.init_random_frames, warm.train.init_random_frames) == (5000, 20000)
-    warm.train.init_random_frames = base.train.init_random_frames
-    assert warm == base
-
-
-def test_replay_preset_only_adds_failed_scene_replay():
-    base = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k"])
-    replay = compose_cfg(["+experiment=stage1_sac_lidar_rate_nstep3_still_align_warm20k_replay"])
-    assert (base.train.failed_scene_replay.prob, replay.train.failed_scene_replay.prob) == (0.0, 0.3)
-    replay.train.failed_scene_replay.prob = 0.0
-    assert replay == base
+    assert cfg.algo.n_step == 2 and terms.alignment.weight == 0.4
 
 
 def test_slow_stall_goal_shaping():
