@@ -68,16 +68,30 @@ class CarBrain:
         self.decision = session(d / "car_decision.onnx")
         self.actor = session(d / "car_actor.onnx")
         self.target = session(d / "car_target.onnx") if (d / "car_target.onnx").exists() else None
+        # an actor trained with the previous macro action in its observation reads its one-hot as well
+        self.uses_previous = "previous_action" in {i.name for i in self.decision.get_inputs()}
 
-    def decide(self, distance: float, views: np.ndarray | None) -> tuple[float, str]:
-        """(action value, macro action); ``views`` None = front free, so the actor alone decides."""
+    def previous_one_hot(self, previous: str | None) -> np.ndarray:
+        """One-hot of the macro action driven last (all zero before the first decision)."""
+        x = np.zeros(len(ACTION_NAMES), dtype=np.float32)
+        if previous is not None:
+            x[ACTION_NAMES.index(previous)] = 1.0
+        return x
+
+    def decide(self, distance: float, views: np.ndarray | None, previous: str | None = None) -> tuple[float, str]:
+        """(action value, macro action); ``views`` None = front free, so the actor alone decides; ``previous`` is
+        the macro action driven last (read only by an actor trained with it)."""
         if views is None:
             x = np.zeros((1, 1 + N_CASES), dtype=np.float32)
             x[0, 0], x[0, 1] = distance, 1.0
+            if self.uses_previous:
+                x = np.concatenate([x, self.previous_one_hot(previous)[None]], axis=1)
             value = float(self.actor.run(None, {"actor_input": x})[0].reshape(-1)[0])
         else:
             feed = {"views": np.ascontiguousarray(views, dtype=np.uint8),
                     "distance": np.array([distance], dtype=np.float32)}
+            if self.uses_previous:
+                feed["previous_action"] = self.previous_one_hot(previous)
             value = float(self.decision.run(None, feed)[0].reshape(-1)[0])
         return value, action_to_command(value)
 
@@ -103,13 +117,14 @@ class SphereNavBrain:
 def car_loop(export_dir: str | Path, steps: int = 30) -> None:
     """The robot loop: sense → (views when blocked) → decide → drive, until the target is seen or ``steps`` end."""
     brain = CarBrain(export_dir)
+    command = None
     for _ in range(steps):
         distance = read_ultrasonic()
         views = capture_views() if distance < OBSTACLE_THRESHOLD_M else None
         if views is not None and brain.target_seen(views):
             print("target found")
             return
-        _, command = brain.decide(distance, views)
+        _, command = brain.decide(distance, views, command)
         drive(command)
 
 

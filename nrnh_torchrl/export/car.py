@@ -4,8 +4,10 @@ When the front ultrasonic sensor fires, the camera takes three views [left, fron
 places them side by side (``vision.concat_views``: O_co, area-resized to CNN2's input), runs CNN2, turns its
 four classes into the 5-entry collision-case vector (entry 0 = free ahead, so 0 here; one-hot of the argmax or the
 softmax probabilities, as ``transforms.CollisionCaseEncoder``) and feeds ``[ultrasonic distance, vector]`` to the
-actor. With a free front no views are taken; the actor alone runs on ``[distance, 1, 0, 0, 0, 0]``. The actor's
-value in [-1, 1] is cut into 4 equal bins → forward / left / right / back (``envs.car.actions``).
+actor. With a free front no views are taken; the actor alone runs on ``[distance, 1, 0, 0, 0, 0]``. An actor
+trained with ``last_action`` in its observation (the car envs' default) also reads the one-hot of the previous
+macro action (4 floats, zero before the first), an extra input of both graphs. The actor's value in [-1, 1] is cut
+into 4 equal bins → forward / left / right / back (``envs.car.actions``).
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ import numpy as np
 import torch
 from torch import nn
 
+from envs.car.actions import ACTION_NAMES
 from nrnh_torchrl.core.errors import CheckpointError
 from nrnh_torchrl.export.formats import Graph
 from nrnh_torchrl.models.cnn import load_model
@@ -24,6 +27,7 @@ from nrnh_torchrl.nrnh.transforms import N_CASES, VECTOR_MODES
 from nrnh_torchrl.nrnh.vision import concat_views, single_views
 
 ACTOR_INPUTS = 1 + N_CASES  # [ultrasonic distance (m), collision-case vector]
+PREVIOUS_ACTION = len(ACTION_NAMES)  # one-hot of the previous macro action, when the actor was trained with it
 ACTOR_HIDDEN = (250, 200)
 RANDOM_ACTOR = "random (no actor given)"
 
@@ -93,17 +97,23 @@ def _policy_module(policy: object) -> nn.Module:
     return policy.module
 
 
-def check_actor(actor: nn.Module) -> None:
-    """The actor must map [B, 6] → [B, 1]: ValueError naming what it did instead."""
-    try:
-        with torch.no_grad():
-            out = actor(torch.zeros(1, ACTOR_INPUTS))
-    except Exception as exc:  # noqa: BLE001
-        raise ValueError(f"the car actor does not take {ACTOR_INPUTS} floats [distance, collision-case vector (5)]: "
-                         f"{type(exc).__name__}: {exc}") from exc
-    if not isinstance(out, torch.Tensor) or out.numel() != 1:
-        raise ValueError(f"the car actor must return one action value per input; it returned "
-                         f"{tuple(out.shape) if isinstance(out, torch.Tensor) else type(out).__name__}")
+def check_actor(actor: nn.Module) -> int:
+    """The actor must map [B, 6] (or [B, 10] with the previous action) → [B, 1]; returns its input width, or raises
+    ValueError naming what it did instead."""
+    errors = []
+    for n_in in (ACTOR_INPUTS, ACTOR_INPUTS + PREVIOUS_ACTION):
+        try:
+            with torch.no_grad():
+                out = actor(torch.zeros(1, n_in))
+        except Exception as exc:  # noqa: BLE001
+            errors.append(f"{type(exc).__name__}: {exc}")
+            continue
+        if not isinstance(out, torch.Tensor) or out.numel() != 1:
+            raise ValueError(f"the car actor must return one action value per input; it returned "
+                             f"{tuple(out.shape) if isinstance(out, torch.Tensor) else type(out).__name__}")
+        return n_in
+    raise ValueError(f"the car actor does not take {ACTOR_INPUTS} floats [distance, collision-case vector (5)] nor "
+                     f"{ACTOR_INPUTS + PREVIOUS_ACTION} [..., previous action (4)]: {errors[0]}")
 
 
 def load_perception(path: str | Path) -> tuple[nn.Module, dict]:
@@ -149,8 +159,9 @@ class CarDecision(nn.Module):
     """Views [3, H, W] (uint8 or float in [0, 1]) and distance [1] → action [1] and collision-case vector [5]."""
 
     def __init__(self, cnn2: nn.Module, actor: nn.Module, size: Sequence[int] = (150, 150),
-                 vector: str = "onehot", view_size: Sequence[int] = (150, 150)) -> None:
+                 vector: str = "onehot", view_size: Sequence[int] = (150, 150), previous_action: bool = False) -> None:
         super().__init__()
+        self.previous_action = previous_action
         if vector not in VECTOR_MODES:
             raise ValueError(f"vector={vector!r} is invalid; allowed: {', '.join(VECTOR_MODES)}")
         self.cnn2, self.actor = cnn2.eval(), actor.eval()
@@ -165,12 +176,17 @@ class CarDecision(nn.Module):
             return concat_views(views, self.size)
         return self.resize(concat_views(views, None))
 
-    def forward(self, views: torch.Tensor, distance: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def forward(self, views: torch.Tensor, distance: torch.Tensor,
+                previous: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """``previous`` (one-hot of the previous macro action, [4]) is read only by a ``previous_action`` actor."""
         probs = torch.softmax(self.cnn2(self.o_co(views).unsqueeze(0)), dim=-1)
         if self.vector == "onehot":
             probs = (self.classes == probs.argmax(dim=-1, keepdim=True)).to(probs.dtype)
         case = torch.cat([torch.zeros_like(probs[:, :1]), probs], dim=-1)  # entry 0: free ahead (not when blocked)
-        action = self.actor(torch.cat([distance.reshape(1, 1).to(case.dtype), case], dim=-1))
+        parts = [distance.reshape(1, 1).to(case.dtype), case]
+        if self.previous_action:
+            parts.append(previous.reshape(1, PREVIOUS_ACTION).to(case.dtype))
+        action = self.actor(torch.cat(parts, dim=-1))
         return action.reshape(-1), case.reshape(-1)
 
 
@@ -190,20 +206,22 @@ class TargetViews(nn.Module):
         return torch.softmax(self.cnn1(x), dim=-1)[:, 1]
 
 
-def real_car_inputs(n: int, seed: int, layout: str = "car_static_a",
-                    image_size: Sequence[int] = (150, 150)) -> list[dict[str, torch.Tensor]]:
-    """``n`` decisions' sensor readings from the car env with random macro actions, views taken on every step."""
+def real_car_inputs(n: int, seed: int, layout: str = "car_static_a", image_size: Sequence[int] = (150, 150),
+                    n_in: int = ACTOR_INPUTS) -> list[dict[str, torch.Tensor]]:
+    """``n`` decisions' sensor readings from the car env with random macro actions, views taken on every step;
+    ``vector`` is the actor's input ([distance, case], then the previous action's one-hot for a 10-input actor)."""
     from envs.car.search import CarSearchEnv
 
+    observation = ["ultrasonic", "collision_case"] + (["last_action"] if n_in > ACTOR_INPUTS else [])
     env = CarSearchEnv(layout=layout, camera_trigger="always", success_source="external",
-                       image_size=tuple(image_size))
+                       image_size=tuple(image_size), observation=observation)
     rng = np.random.default_rng(seed)
     out = []
     try:
         obs, _ = env.reset(seed=seed)
         while len(out) < n:
             out.append({"views": torch.from_numpy(obs["views"].copy()),
-                        "vector": torch.from_numpy(obs["observation"][:ACTOR_INPUTS].copy())})
+                        "vector": torch.from_numpy(obs["observation"][:n_in].copy())})
             obs, _, terminated, truncated, _ = env.step(int(rng.integers(env.action_space.n)))
             if terminated or truncated:
                 obs, _ = env.reset(seed=int(rng.integers(2**31)))
@@ -223,13 +241,24 @@ def car_graphs(cnn2: nn.Module, actor: nn.Module, cnn1: nn.Module | None, cnn1_s
     dists = [0.02 + 0.23 * torch.rand(1, generator=gen) for _ in range(4)]
     case = torch.zeros(8, N_CASES)
     case[torch.arange(8), torch.randint(0, N_CASES, (8,), generator=gen)] = 1.0
-    actor_in = torch.cat([4.0 * torch.rand(8, 1, generator=gen), case], dim=-1)
+    n_in = check_actor(actor)
+    previous = torch.zeros(8, PREVIOUS_ACTION)
+    previous[torch.arange(8), torch.randint(0, PREVIOUS_ACTION, (8,), generator=gen)] = 1.0
+    extra = [previous] if n_in > ACTOR_INPUTS else []
+    actor_in = torch.cat([4.0 * torch.rand(8, 1, generator=gen), case, *extra], dim=-1)
     o_co = torch.rand(4, 1, *size, generator=gen)
-    decision = CarDecision(cnn2, actor, size, vector, (h, w))
+    decision = CarDecision(cnn2, actor, size, vector, (h, w), previous_action=bool(extra))
+    if extra:
+        names = ("views", "distance", "previous_action")
+        samples = [(v, d, previous[i]) for i, (v, d) in enumerate(zip(views, dists, strict=True))]
+        real_samples = [(r["views"], r["vector"][:1], r["vector"][ACTOR_INPUTS:]) for r in real]
+    else:
+        names = ("views", "distance")
+        samples = list(zip(views, dists, strict=True))
+        real_samples = [(r["views"], r["vector"][:1]) for r in real]
     graphs = {
-        "car_decision": Graph("car_decision", decision, ("views", "distance"), ("action", "collision_case"),
-                              (views[0], dists[0]), list(zip(views, dists)),
-                              [(r["views"], r["vector"][:1]) for r in real]),
+        "car_decision": Graph("car_decision", decision, names, ("action", "collision_case"), samples[0], samples,
+                              real_samples),
         "car_actor": Graph("car_actor", actor, ("actor_input",), ("action",), (actor_in[:1],), [(actor_in,)],
                            [(torch.stack([r["vector"] for r in real]),)] if real else [], batch_axis=True),
         "cnn2": Graph("cnn2", cnn2, ("o_co",), ("logits",), (o_co[:1],), [(o_co,)],

@@ -117,7 +117,8 @@ def export_car(cnn2: nn.Module | str | Path, actor: nn.Module | None, out_dir: s
                cnn1: nn.Module | str | Path | None = None, *, decisions: int = 1000, quantize: bool = False,
                real: int = 20, seed: int = 0, vector: str = "onehot", view_size: Sequence[int] = (150, 150),
                actor_label: str | None = None, layout: str = "car_static_a") -> dict:
-    """Export the car's decision path; ``actor`` is any module mapping the 6-float input to an action in [-1, 1].
+    """Export the car's decision path; ``actor`` is any module mapping the 6-float input (10 with the previous
+    action) to an action in [-1, 1].
 
     ``actor=None`` exports a randomly initialised 250-200-1 actor (and says so). ``cnn2`` / ``cnn1`` are modules or
     perception weights files. ``real`` decisions of the car env (views rendered every step) check the files on
@@ -130,17 +131,17 @@ def export_car(cnn2: nn.Module | str | Path, actor: nn.Module | None, out_dir: s
     label = actor_label or ("given nn.Module" if actor is not None else RANDOM_ACTOR)
     actor = car_actor(seed=seed) if actor is None else actor.eval()
     try:
-        check_actor(actor)
+        n_in = check_actor(actor)
     except ValueError as exc:
         raise ConfigError(str(exc)) from exc
     with one_thread():
-        real_inputs = real_car_inputs(real, seed, layout, view_size) if real > 0 else []
+        real_inputs = real_car_inputs(real, seed, layout, view_size, n_in) if real > 0 else []
         graphs = car_graphs(cnn2_model, actor, cnn1_model, cnn1_record.get("input_size"), view_size, real_inputs,
                             seed, vector)
         report = _header("car", decisions) | {
             "cnn2": str(cnn2) if not isinstance(cnn2, nn.Module) else "given nn.Module",
             "cnn1": None if cnn1 is None else (str(cnn1) if not isinstance(cnn1, nn.Module) else "given nn.Module"),
-            "actor": label, "collision_case_vector": vector,
+            "actor": label, "actor_inputs": n_in, "collision_case_vector": vector,
             "cnn2_test_accuracy": cnn2_record.get("test_accuracy"),
             "cnn1_test_accuracy": cnn1_record.get("test_accuracy"),
             "real_inputs": f"{len(real_inputs)} decisions of CarSearch layout {layout!r} (random macro actions, views "
@@ -150,7 +151,8 @@ def export_car(cnn2: nn.Module | str | Path, actor: nn.Module | None, out_dir: s
         report["targets"] = _car_targets(report["graphs"]["car_decision"], cnn2_model, actor)
         if quantize:
             decision = graphs["car_decision"]
-            q = CarDecision(cnn2_model, quantized_actor(actor), decision.module.size, vector, view_size)
+            q = CarDecision(cnn2_model, quantized_actor(actor), decision.module.size, vector, view_size,
+                            previous_action=decision.module.previous_action)
             report["quantized"] = quantization_report(decision, q, out_dir, decisions, "actor MLP only (CNN2 float)")
         else:
             report["quantized"] = None

@@ -15,7 +15,7 @@ import torch
 
 from nrnh_torchrl.core.pipeline import run
 from nrnh_torchrl.export import car_actor, export_car, export_policy, load_actor, load_policy
-from nrnh_torchrl.export.car import CarDecision, mlp_from_state_dict
+from nrnh_torchrl.export.car import CarDecision, load_perception, mlp_from_state_dict
 from nrnh_torchrl.export.cli import main
 from nrnh_torchrl.export.formats import ort_session
 from nrnh_torchrl.export.policy import eval_policy_actions, real_observations
@@ -221,7 +221,7 @@ def test_car_export_refuses_an_actor_of_the_wrong_input_size(car_export, run_dir
     out, _, _ = car_export
     folder = out.parent  # holds cnn2.pt
     assert main([f"checkpoint={folder}", f"actor={run_dirs['sac']}", f"out={tmp_path}"]) == 2
-    assert "does not take 6 floats" in _error_line(capsys)
+    assert "does not take 6 floats" in _error_line(capsys)  # nor 10
 
 
 def test_robot_loop_decides_without_torch(car_export, policy_export, tmp_path):
@@ -260,3 +260,33 @@ def test_robot_loop_action_bins_match_the_env():
     assert robot_loop.ACTION_NAMES == ACTION_NAMES
     for value in np.linspace(-1.0, 1.0, 81):
         assert robot_loop.action_to_command(float(value)) == ACTION_NAMES[continuous_to_index(float(value), 4)]
+
+
+def test_an_actor_that_reads_the_previous_action_exports_and_runs_on_the_robot(car_export, tmp_path):
+    """The car envs' default observation ends with the previous macro action's one-hot: 10 actor inputs."""
+    folder = car_export[0].parent
+    actor = car_actor(n_in=10, seed=2)
+    report = export_car(folder / "cnn2.pt", actor, tmp_path, decisions=3, real=2, seed=0)
+    assert report["ok"], report["failures"]
+    assert report["actor_inputs"] == 10
+    assert set(report["graphs"]["car_decision"]["inputs"]) == {"views", "distance", "previous_action"}
+    cnn2 = load_perception(folder / "cnn2.pt")[0]
+    decision = CarDecision(cnn2, actor, (150, 150), previous_action=True)
+    views = torch.randint(0, 256, (3, 150, 150), dtype=torch.uint8, generator=torch.Generator().manual_seed(3))
+    with torch.no_grad():
+        after_left = float(decision(views, torch.tensor([0.1]), torch.tensor([0.0, 1.0, 0.0, 0.0]))[0][0])
+        free_first = float(actor(torch.tensor([[1.0, 1.0, 0, 0, 0, 0, 0, 0, 0, 0]]))[0, 0])
+    np.save(tmp_path / "views.npy", views.numpy())
+    script = (
+        "import sys, numpy as np\n"
+        f"sys.path.insert(0, {str(ROOT / 'deploy')!r})\n"
+        "import robot_loop\n"
+        f"brain = robot_loop.CarBrain({str(tmp_path)!r})\n"
+        f"blocked = brain.decide(0.1, np.load({str(tmp_path / 'views.npy')!r}), 'left')\n"
+        "free = brain.decide(1.0, None, None)\n"
+        "print(brain.uses_previous, blocked[0], free[0])\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    uses, blocked, free = proc.stdout.split()
+    assert uses == "True" and abs(float(blocked) - after_left) <= TOL and abs(float(free) - free_first) <= TOL

@@ -36,7 +36,7 @@ def test_each_entry_replays_its_recorded_evaluation(name):
 
 @pytest.mark.parametrize("name", NAMES)
 def test_zoo_files_hold_tensors_only(name):
-    for role, spec in entry(name).files.items():
+    for spec in entry(name).files.values():
         torch.load(ZOO_DIR / spec["path"], map_location="cpu", weights_only=True)  # raises on a pickled class
 
 
@@ -87,3 +87,12 @@ def test_plain_tensors_turns_numpy_into_tensors():
 
     out = plain_tensors({"a": np.arange(3), "b": [np.float64(0.5)], "c": "x"})
     assert torch.equal(out["a"], torch.arange(3)) and out["b"] == [0.5] and out["c"] == "x"
+
+
+def test_the_car_agent_exports_with_its_cnns(tmp_path):
+    from nrnh_torchrl.export.cli import main
+
+    assert main(["checkpoint=zoo:car_trifold_s1", "decisions=2", "real=0", f"out={tmp_path}"]) == 0
+    report = json.loads((tmp_path / "export_report.json").read_text())
+    assert report["ok"] and report["actor_inputs"] == 10
+    assert {"car_decision", "car_actor", "cnn2", "cnn1", "car_target"} <= set(report["graphs"])
