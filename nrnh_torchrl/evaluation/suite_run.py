@@ -129,8 +129,11 @@ def _finish(prep: _Prepared, rows: list[dict], workers: int, wall: float) -> dic
     cfg, suite, ckpt, out_dir = prep.cfg, prep.suite, prep.ckpt, prep.out_dir
     train_cfg = ckpt.config
     result = {
-        "suite": suite.name, "kind": suite.kind, "checkpoint": str(ckpt.path), "checkpoint_frames": ckpt.frames,
+        "suite": suite.name, "kind": suite.kind, "checkpoint_frames": ckpt.frames,
+        # a shipped agent by its name (the zoo's files move with the repository), any other by its file
+        "checkpoint": str(cfg["checkpoint"]) if is_zoo(str(cfg.get("checkpoint"))) else str(ckpt.path),
         "trained_env": train_cfg["env"]["name"], "algo": train_cfg["algo"]["name"], "seed": cfg["seed"],
+        "agent_seed": train_cfg["seed"],
         "episodes": suite.episodes, "workers": workers, "envs_per_worker": prep.tasks[0].envs_per_worker,
         "wall_time_s": wall, "settings": suite.settings, "configurations": rows,
         "action_selection": asdict(prep.tasks[0].selection), "env_params": cfg.get("env_params"),
