@@ -38,6 +38,7 @@ validation:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - Shipped agents: zoo.md
   - Configuration: configuration.md
   - Design: design.md
   - Results:

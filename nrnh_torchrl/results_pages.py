@@ -1,5 +1,7 @@
 """Summary tables of the results pages, rebuilt from the artefacts kept in the repository.
 
+It also rebuilds the shipped agents' table of ``docs/zoo.md`` from ``zoo/manifest.json``.
+
 Each ``docs/results/<page>.rows.yaml`` lists one row per reproduced table or figure: the paper's value, where our
 number lives (a cell of a markdown table, a CSV row or a JSON key of a file under ``docs/``), n, the command and the
 detailed section. ``python -m nrnh_torchrl.results_pages`` writes each table between the page's
@@ -19,6 +21,7 @@ import re
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import yaml
@@ -28,6 +31,7 @@ from envs.sim.wilson import wilson_interval
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 BEGIN, END = "<!-- BEGIN GENERATED: summary -->", "<!-- END GENERATED: summary -->"
+ZOO_BEGIN, ZOO_END = "<!-- BEGIN GENERATED: zoo -->", "<!-- END GENERATED: zoo -->"
 HEADER = ("| item | paper | ours | n | 95 % interval | verdict | command | details |\n"
           "|---|---|---|---|---|---|---|---|")
 _INTERVAL = re.compile(r"\[\s*(-?[\d.]+)\s*,\s*(-?[\d.]+)\s*\]")
@@ -176,14 +180,35 @@ def pages(docs: Path = DOCS) -> list[tuple[Path, Path, str]]:
     return out
 
 
+def _replace_block(text: str, begin: str, end: str, body: str, name: str) -> str:
+    if begin not in text or end not in text:
+        raise ArtefactError(f"{name} has no {begin} ... {end} markers")
+    start, stop = text.index(begin) + len(begin), text.index(end)
+    return text[:start] + "\n" + body + "\n" + text[stop:]
+
+
 def regenerate(page: Path, spec: Path, docs: Path = DOCS, link_prefix: str = "") -> tuple[str, str]:
     """(current text, text with the generated table) of ``page``."""
     text = page.read_text()
-    if BEGIN not in text or END not in text:
-        raise ArtefactError(f"{page.name} has no {BEGIN} ... {END} markers")
-    body = table(yaml.safe_load(spec.read_text()), docs, link_prefix)
-    start, stop = text.index(BEGIN) + len(BEGIN), text.index(END)
-    return text, text[:start] + "\n" + body + "\n" + text[stop:]
+    return text, _replace_block(text, BEGIN, END, table(yaml.safe_load(spec.read_text()), docs, link_prefix), page.name)
+
+
+def zoo_table(manifest: Mapping) -> str:
+    """One row per shipped agent, from ``zoo/manifest.json``."""
+    lines = ["| agent | work | kind | trained on | frames | seed | success [95 % Wilson] (n) | trained by |",
+             "|---|---|---|---|---|---|---|---|"]
+    for name, rec in sorted(manifest["agents"].items()):
+        ev = rec["evaluation"]
+        lo, hi = ev["success_ci"]
+        lines.append(f"| `zoo:{name}` | {rec['work']} | {rec['kind']} | {rec['env']} | {rec['frames']} | {rec['seed']} "
+                     f"| {ev['success_rate']:.3f} [{lo:.3f}, {hi:.3f}] ({ev['n']}) | `{rec['command']}` |")
+    return "\n".join(lines)
+
+
+def regenerate_zoo(page: Path, manifest: Path) -> tuple[str, str]:
+    text = page.read_text()
+    body = zoo_table(json.loads(manifest.read_text()))
+    return text, _replace_block(text, ZOO_BEGIN, ZOO_END, body, page.name)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -192,8 +217,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     stale = []
     try:
-        for spec, page, prefix in pages():
-            old, new = regenerate(page, spec, link_prefix=prefix)
+        todo = [(page, partial(regenerate, page, spec, link_prefix=prefix)) for spec, page, prefix in pages()]
+        todo.append((DOCS / "zoo.md", partial(regenerate_zoo, DOCS / "zoo.md", ROOT / "zoo" / "manifest.json")))
+        for page, rebuild in todo:
+            old, new = rebuild()
             if old != new:
                 stale.append(page.relative_to(ROOT))
                 if not args.check:
