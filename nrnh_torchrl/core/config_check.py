@@ -99,6 +99,16 @@ def check_config(cfg: Mapping) -> None:
     if exact and not cfg["train"]["save_replay_buffer"]:
         raise ConfigError("train.exact_resume=true needs train.save_replay_buffer=true (a resumed run must get "
                           "the replay buffer back to reproduce the uninterrupted one)")
+    if cfg["seed"] >= 2**63:
+        # torch seeds take 64 bits, and evaluation and curriculum stages add offsets to the seed
+        raise ConfigError(f"seed={cfg['seed']!r} is invalid; expected an integer in [0, 2**63)")
+    decay = cfg["obs_norm"].get("decay", 0.9999)
+    if isinstance(decay, bool) or not isinstance(decay, int | float) or not 0.0 < decay <= 1.0:
+        raise ConfigError(f"obs_norm.decay={decay!r} is invalid; expected a number in (0, 1]")
+    algo = cfg["algo"]
+    if "buffer_size" in algo and "batch_size" in algo and algo["buffer_size"] < algo["batch_size"]:
+        raise ConfigError(f"algo.buffer_size={cfg['algo']['buffer_size']} is below algo.batch_size="
+                          f"{cfg['algo']['batch_size']}; expected buffer_size >= batch_size (a batch is drawn from it)")
     if not 0.0 <= cfg["algo"].get("gamma", 0.0) <= 1.0:
         raise ConfigError(f"algo.gamma={cfg['algo']['gamma']!r} is invalid; expected a number in [0, 1]")
     if cfg.get("device", "cpu") != "cpu":

@@ -42,6 +42,13 @@ CONFIG_CASES = [
     ("exact_resume_without_replay", QUIET + ["++train.exact_resume=true"],
      "train.exact_resume=true needs train.save_replay_buffer=true"),
     ("unknown_backend", QUIET + ["logger.backend=mlflow"], "logger.backend='mlflow' is not known; allowed: wandb"),
+    ("seed_past_64_bits", QUIET + [f"seed={2**64}"],
+     "seed=18446744073709551616 is invalid; expected an integer in [0, 2**63)"),
+    ("obs_norm_decay_above_one", QUIET + ["obs_norm.decay=2"],
+     "obs_norm.decay=2 is invalid; expected a number in (0, 1]"),
+    ("obs_norm_decay_zero", QUIET + ["obs_norm.decay=0"], "obs_norm.decay=0 is invalid"),
+    ("buffer_below_batch", QUIET + ["algo.buffer_size=16", "algo.batch_size=32"],
+     "algo.buffer_size=16 is below algo.batch_size=32; expected buffer_size >= batch_size"),
     # env parameters reach the simulator's own validation and come back naming the env
     ("unknown_env_param", QUIET + ["+env.params.n_rays=0"],
      "env='spherenav_final' (env.params / reward.terms): unknown SphereNav argument(s) ['n_rays']; allowed: preset"),
