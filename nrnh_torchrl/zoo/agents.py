@@ -169,8 +169,8 @@ def _write_file(root: Path, name: str, role: str, obj: Mapping) -> dict:
 
 
 def _run_frames(run: Path, saved: Mapping, state: Mapping) -> int:
-    """Frames of the whole run that trained the agent (all phases of a tri-fold run, all stages so far of a
-    curriculum stage's checkpoint are its own stage's)."""
+    """Frames of the training that made the agent: the run folder's ``summary.json`` (all phases of a tri-fold run;
+    a curriculum stage folder's own stage), else the checkpoint's progress."""
     summary = run / "summary.json" if run.is_dir() else None
     if summary is not None and summary.is_file():
         return int(json.loads(summary.read_text())["frames"])
@@ -224,7 +224,9 @@ def add_entry(name: str, run: Path, kind: str, record: Mapping, episodes: int, k
     manifest["format"] = FORMAT
     manifest["agents"][name] = entry
     manifest["agents"] = dict(sorted(manifest["agents"].items()))
-    (root / MANIFEST).write_text(json.dumps(manifest, indent=1) + "\n")
+    tmp = root / (MANIFEST + ".tmp")
+    tmp.write_text(json.dumps(manifest, indent=1) + "\n")
+    tmp.replace(root / MANIFEST)
     return entry
 
 
