@@ -154,6 +154,24 @@ def gym_unwrapped(env: TransformedEnv) -> gym.Env:
     return env.base_env._env.unwrapped
 
 
+def episode_step_limit(env: TransformedEnv | gym.Env) -> int:
+    """The most steps one episode of ``env`` takes: its gymnasium time limit, else the env's own ``max_steps``.
+
+    Evaluation steps the bare simulator, without gymnasium's TimeLimit wrapper, so it caps each episode here; an
+    env with neither limit would never end an episode that does not terminate, and is refused in one line.
+    """
+    gym_env = env.base_env._env if isinstance(env, TransformedEnv) else env
+    limit = gym_env.spec.max_episode_steps if gym_env.spec is not None else None
+    if limit is None:
+        inner = gym_env.unwrapped
+        limit = getattr(getattr(inner, "config", None), "max_steps", None) or getattr(inner, "max_steps", None)
+    if limit is None:
+        name = gym_env.spec.id if gym_env.spec is not None else type(gym_env.unwrapped).__name__
+        raise ConfigError(f"env {name!r} has no time limit (no max_episode_steps, no max_steps): an evaluation "
+                          "episode that never terminates would never end; register it with max_episode_steps")
+    return int(limit)
+
+
 def reward_term_names(env: TransformedEnv) -> list[str]:
     """Names of the reward terms the env reports in ``info['episode_reward_terms']`` (empty if none)."""
     return list(getattr(gym_unwrapped(env), "reward_term_names", []) or [])

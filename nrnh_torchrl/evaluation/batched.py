@@ -43,8 +43,9 @@ def spare_envs(env_cfg: Mapping, reward_cfg: Mapping | None, envs_per_worker: in
 
 
 def play_batched(envs: Sequence[gym.Env], act: DirectPolicy, seeds: Sequence[int],
-                 term_names: Sequence[str] = ()) -> list[tuple[Episode, Trajectory]]:
-    """One deterministic episode per seed, spread over ``envs``; results in seed order."""
+                 term_names: Sequence[str] = (), max_steps: int = MAX_EVAL_STEPS) -> list[tuple[Episode, Trajectory]]:
+    """One deterministic episode per seed, spread over ``envs``, each cut at ``max_steps`` (the env's time limit,
+    :func:`~nrnh_torchrl.core.envs.episode_step_limit`, when the envs are bare simulators); results in seed order."""
     results: list[tuple[Episode, Trajectory] | None] = [None] * len(seeds)
     pending = iter(range(len(seeds)))
     def start(g: gym.Env) -> list | None:
@@ -64,7 +65,7 @@ def play_batched(envs: Sequence[gym.Env], act: DirectPolicy, seeds: Sequence[int
                 g, i, rec, _ = slot
                 obs, reward, terminated, truncated, info = g.step(action)
                 rec.step(reward, info)
-                if terminated or truncated or rec.length >= MAX_EVAL_STEPS:
+                if terminated or truncated or rec.length >= max_steps:
                     results[i] = rec.finish(info, term_names)
                     slot = start(g)
                 else:

@@ -15,7 +15,7 @@ import gymnasium as gym
 from tensordict.nn import TensorDictModuleBase
 from torchrl.envs import EnvBase
 
-from nrnh_torchrl.core.envs import gym_unwrapped
+from nrnh_torchrl.core.envs import episode_step_limit, gym_unwrapped
 from nrnh_torchrl.evaluation.batched import episode_seeds, play_batched, spare_envs
 from nrnh_torchrl.evaluation.critic_guided import MEAN, ActionSelection
 from nrnh_torchrl.evaluation.direct import DirectPolicy
@@ -83,7 +83,7 @@ def evaluate_policy(
     """Deterministic recorded episodes of ``policy`` on ``env`` (plus ``spares``, simulators of the same config,
     stepped alongside), each reset with its seed from ``seed``: (metrics, trajectories)."""
     pairs = play_batched([gym_unwrapped(env), *spares], DirectPolicy.for_env(policy, env),
-                         episode_seeds(seed, episodes), term_names)
+                         episode_seeds(seed, episodes), term_names, episode_step_limit(env))
     return episode_metrics(pairs, rules), [t for _, t in pairs]
 
 

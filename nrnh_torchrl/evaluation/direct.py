@@ -18,7 +18,7 @@ from tensordict.nn import TensorDictModuleBase
 from torchrl.envs import ObservationNorm, TransformedEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
-from nrnh_torchrl.core.envs import OBS_KEY, gym_unwrapped, obs_normalizer
+from nrnh_torchrl.core.envs import OBS_KEY, episode_step_limit, gym_unwrapped, obs_normalizer
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
 
 
@@ -73,8 +73,11 @@ def run_direct_episodes(
     episodes: int,
     seed: int,
     term_names: Sequence[str] = (),
+    max_steps: int | None = None,
 ) -> list[Episode]:
-    """``episodes`` deterministic episodes; the first reset takes ``seed``, later ones continue its stream."""
+    """``episodes`` deterministic episodes; the first reset takes ``seed``, later ones continue its stream; each
+    episode ends at ``max_steps`` (default: the env's time limit) if it has not ended before."""
+    max_steps = episode_step_limit(env) if max_steps is None else max_steps
     out = []
     with set_exploration_type(ExplorationType.DETERMINISTIC), torch.no_grad():
         obs, info = env.reset(seed=seed)
@@ -86,7 +89,7 @@ def run_direct_episodes(
                 obs, reward, terminated, truncated, info = env.step(policy(obs))
                 ret += float(reward)
                 length += 1
-                done = terminated or truncated
+                done = terminated or truncated or length >= max_steps
             terms = None
             if term_names and "episode_reward_terms" in info:
                 terms = dict(zip(term_names, np.asarray(info["episode_reward_terms"]).tolist(), strict=True))
@@ -100,4 +103,4 @@ def evaluate_direct(
 ) -> list[Episode]:
     """Run the episodes on the gymnasium env inside a TorchRL env made by ``make_env``."""
     return run_direct_episodes(gym_unwrapped(eval_env), DirectPolicy.for_env(policy, eval_env), episodes, seed,
-                               term_names)
+                               term_names, episode_step_limit(eval_env))
