@@ -15,4 +15,9 @@ def main(cfg: DictConfig) -> None:
 
 
 if __name__ == "__main__":
+    import sys
+
+    from nrnh_torchrl.core.cli import refuse_occupied_run_dir_argv
+
+    refuse_occupied_run_dir_argv(sys.argv[1:])
     main()

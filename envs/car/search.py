@@ -182,6 +182,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         return self._camera.capture(self._camera_eye(), [yaws[i] for i in which], self._target)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[dict | np.ndarray, dict]:
+        self._guard_reset()
         super().reset(seed=seed)
         options = dict(options or {})
         for key in options:
@@ -200,6 +201,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
                                                timeout=False, moved=0, action=-1)
 
     def step(self, action: Any) -> tuple[dict | np.ndarray, float, bool, bool, dict]:
+        self._guard_step()
         index = self._action_index(action)
         self._last_action = index
         cfg = self.config
@@ -216,6 +218,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         truncated = not terminated and self._steps >= cfg.max_steps
         info = self._info(success=detected, collided=collided, contact=contact, halted=halted, timeout=truncated,
                           moved=moved, action=index)
+        self._end_step(terminated, truncated)
         return self._observation(), reward, terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
@@ -236,6 +239,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         return np.asarray(rgba, dtype=np.uint8).reshape(TOP_VIEW_SIZE, TOP_VIEW_SIZE, 4)[:, :, :3].copy()
 
     def close(self) -> None:
+        self._guard_close()
         self._sim.close()
 
     # ----------------------------------------------------------------- scene

@@ -1,9 +1,12 @@
-"""What every PyBullet env here exposes the same way: its reward-term order and its physics client."""
+"""What every PyBullet env here exposes the same way: its reward-term order, its physics client and the episode
+guard (a step needs a live episode; a closed env says so)."""
 
 from __future__ import annotations
 
+from envs.sim.episode_guard import EpisodeGuard
 
-class SimEnvMixin:
+
+class SimEnvMixin(EpisodeGuard):
     """Expects ``self._reward`` (a WeightedReward) and ``self._sim`` (a PhysicsClient)."""
 
     @property

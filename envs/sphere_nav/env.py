@@ -145,6 +145,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         return self._layout
 
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        self._guard_reset()
         super().reset(seed=seed)
         cfg, cid = self.config, self._sim.id
         self._pool.park_all()
@@ -177,6 +178,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         return self._obs.copy(), self._info(HIT_NONE)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        self._guard_step()
         ax, ay = self._check_action(action)
         if self._goal_frame:
             ax, ay = self._to_world(ax, ay)
@@ -212,6 +214,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._episode_terms += self._terms
         if self._scene_replay is not None and (terminated or truncated):
             self._scene_replay.episode_end(state.success)
+        self._end_step(terminated, truncated)
         return self._obs.copy(), reward, terminated, truncated, self._info(hit)
 
     def render(self) -> np.ndarray | None:
@@ -233,6 +236,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         return np.asarray(rgba, dtype=np.uint8).reshape(RENDER_SIZE, RENDER_SIZE, 4)[:, :, :3].copy()
 
     def close(self) -> None:
+        self._guard_close()
         self._sim.close()
 
     # ----------------------------------------------------------------- internals

@@ -21,6 +21,7 @@ import numpy as np
 import pybullet as p
 
 from envs.sim.client import PhysicsClient
+from envs.sim.episode_guard import EpisodeGuard
 from envs.ur3.kinematics import UR3_HOME, DHChain, pose_at, solve_ik, walk_to
 from envs.ur3.reward import StepOutcome, UR3Reward
 from envs.ur3.workspace import SEARCH_CENTRE, SEARCH_SIZE, START, TARGET_CENTRE, TARGET_SIZE, Box, Lattice
@@ -46,7 +47,7 @@ def _positive(name: str, value: float) -> float:
     return float(value)
 
 
-class UR3ReachEnv(gym.Env):
+class UR3ReachEnv(EpisodeGuard, gym.Env):
     """Reach a target with the UR3's TCP in ``max_steps`` axis-aligned moves of ``step_size`` metres."""
 
     metadata = {"render_modes": []}
@@ -139,6 +140,7 @@ class UR3ReachEnv(gym.Env):
 
     # ------------------------------------------------------------------ gymnasium API
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
+        self._guard_reset()
         super().reset(seed=seed)
         if seed is not None and self._log_template and self._log_path is None:
             self._log_path = Path(self._log_template.format(seed=seed))
@@ -158,6 +160,7 @@ class UR3ReachEnv(gym.Env):
         return self._observation(), self._info(flags)
 
     def step(self, action: int) -> tuple[Any, float, bool, bool, dict]:
+        self._guard_step()
         if not self.action_space.contains(action):
             raise ValueError(f"action={action!r} is invalid; allowed: an integer in 0..{self.action_space.n - 1}")
         commanded = self._cmd + self.step_size * DIRECTIONS[int(action)]
@@ -182,9 +185,11 @@ class UR3ReachEnv(gym.Env):
         if terminated or truncated:
             self._write_episode(success, out_of_bounds)
         flags = {"success": success, "out_of_bounds": out_of_bounds, "unreachable": unreachable}
+        self._end_step(terminated, truncated)
         return self._observation(), float(reward), terminated, truncated, self._info(flags)
 
     def close(self) -> None:
+        self._guard_close()
         self._client.close()
 
     # ------------------------------------------------------------------ observation, info, episode log

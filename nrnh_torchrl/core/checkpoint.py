@@ -142,8 +142,15 @@ def resolve_resume(target: str | os.PathLike) -> tuple[Path, Path, dict]:
         return target, path, state
     if not target.exists():
         raise CheckpointError(f"resume={target}: no such run folder or checkpoint file")
-    state = load_checkpoint(target)
     run_dir = target.parent.parent if target.parent.name == CKPT_DIR else target.parent
+    numbered = _PATTERN.match(target.name) is not None
+    newer = [p for p in CheckpointManager(run_dir).list() if p.name > target.name] if numbered else []
+    if newer:
+        # resuming writes into the run's own folder: the newer checkpoints and the summary would be overwritten
+        raise CheckpointError(f"resume={target} is older than {newer[-1].name} of the same run, which resuming it "
+                              f"would overwrite: resume the run (resume={run_dir}), or copy {target.name} into an "
+                              f"empty folder's {CKPT_DIR}/ and resume that")
+    state = load_checkpoint(target)
     return run_dir, target, state
 
 

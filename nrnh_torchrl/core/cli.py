@@ -22,6 +22,24 @@ def run_or_exit(job: Callable[[DictConfig], object], cfg: DictConfig) -> None:
         sys.exit(2)
 
 
+def refuse_occupied_run_dir_argv(argv: list[str]) -> None:
+    """Before Hydra starts (it writes ``.hydra/`` into the run folder first): a fresh single run whose
+    ``hydra.run.dir=`` already holds another run stops in one line, exit 2, with that run's files untouched."""
+    from nrnh_torchrl.core.run_logger import refuse_occupied_run_dir
+
+    if any(a in ("-m", "--multirun") for a in argv) or any(a.startswith(("resume=", "+resume=")) for a in argv):
+        return
+    for arg in argv:
+        if arg.startswith("hydra.run.dir="):
+            folder = Path(arg.split("=", 1)[1]).expanduser()
+            if folder.is_dir():
+                try:
+                    refuse_occupied_run_dir(folder)
+                except ConfigError as exc:
+                    print(f"error: {exc}", file=sys.stderr, flush=True)
+                    sys.exit(2)
+
+
 def report_or_exit(make: Callable[[], Mapping[str, Path]]) -> int:
     """Run a report tool's ``make()`` and print the markdown it wrote; 2 with ``error: <message>`` on a user error."""
     try:

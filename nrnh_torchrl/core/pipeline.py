@@ -12,7 +12,7 @@ from nrnh_torchrl.core.checkpoint import resolve_resume
 from nrnh_torchrl.core.config_check import check_config
 from nrnh_torchrl.core.learner import set_threads
 from nrnh_torchrl.core.rng import seed_everything
-from nrnh_torchrl.core.run_logger import hydra_run_dir
+from nrnh_torchrl.core.run_logger import hydra_run_dir, refuse_occupied_run_dir
 from nrnh_torchrl.core.runners import RUNNERS
 from nrnh_torchrl.core.summary import results_table, write_summary
 
@@ -45,6 +45,8 @@ def run(cfg: DictConfig, run_dir: Path | None = None) -> dict:
         run_dir = Path(run_dir) if run_dir is not None else hydra_run_dir()
         plain = OmegaConf.to_container(cfg, resolve=True)
     check_config(plain)
+    if resume is None:
+        refuse_occupied_run_dir(run_dir)
     runner = RUNNERS.get(plain["algo"].get("kind", "offpolicy"))
     run_dir.mkdir(parents=True, exist_ok=True)
     set_threads(plain["threads"])

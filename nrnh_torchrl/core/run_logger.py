@@ -117,3 +117,19 @@ def hydra_run_dir() -> Path:
         path = Path("outputs/manual")
         path.mkdir(parents=True, exist_ok=True)
         return path
+
+
+# what a finished or interrupted run leaves in its folder (Hydra's own .hydra/ and the log do not count)
+RUN_ARTEFACTS = ("summary.json", "checkpoints/ckpt_*.pt", "phases/*.pt", "trifold_config.json", "curriculum_state.json",
+                 "*/checkpoints/ckpt_*.pt")
+
+
+def refuse_occupied_run_dir(run_dir: Path) -> None:
+    """A run folder belongs to one run: a fresh run into a folder that holds another run's artefacts would mix
+    their checkpoints, summary and config, so it stops in one line naming the way out."""
+    run_dir = Path(run_dir)
+    found = sorted({str(p.relative_to(run_dir)) for pattern in RUN_ARTEFACTS for p in run_dir.glob(pattern)})
+    if found:
+        more = f" (+{len(found) - 2} more)" if len(found) > 2 else ""
+        raise ConfigError(f"run folder {run_dir} already holds a run ({', '.join(found[:2])}{more}): continue it with "
+                          f"resume={run_dir}, or give this run another folder (hydra.run.dir=...)")

@@ -119,7 +119,7 @@ def _phase_batch(spec: Mapping, algo: Mapping) -> int:
 
 def _start(cfg: DictConfig, run_dir: Path | None) -> tuple[dict, Path, list[Path]]:
     """Plain config, run dir and the phase checkpoints already written (when resuming)."""
-    from nrnh_torchrl.core.run_logger import hydra_run_dir
+    from nrnh_torchrl.core.run_logger import hydra_run_dir, refuse_occupied_run_dir
 
     if cfg.get("resume"):
         run_dir = Path(str(cfg.resume)).expanduser()
@@ -133,6 +133,7 @@ def _start(cfg: DictConfig, run_dir: Path | None) -> tuple[dict, Path, list[Path
         return plain, run_dir, sorted((run_dir / PHASE_DIR).glob("*.pt"))
     run_dir = Path(run_dir) if run_dir is not None else hydra_run_dir()
     plain = OmegaConf.to_container(cfg, resolve=True)
+    refuse_occupied_run_dir(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / CONFIG_FILE).write_text(json.dumps(plain, indent=1))
     return plain, run_dir, []

@@ -31,7 +31,7 @@ from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner, set_threads
 from nrnh_torchrl.core.offpolicy import OffPolicyPhase, make_replay
 from nrnh_torchrl.core.rng import seed_everything
-from nrnh_torchrl.core.run_logger import hydra_run_dir, make_logger
+from nrnh_torchrl.core.run_logger import hydra_run_dir, make_logger, refuse_occupied_run_dir
 from nrnh_torchrl.core.summary import write_summary
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
 from nrnh_torchrl.spherenav.gate import Gate, GateDecision
@@ -319,6 +319,8 @@ def curriculum_job(cfg: DictConfig) -> dict:
         run_dir = hydra_run_dir()
         plain = OmegaConf.to_container(cfg, resolve=True)
     check_config(plain)
+    if state is None:
+        refuse_occupied_run_dir(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     set_threads(plain["threads"])
     seed_everything(int(plain["seed"]))

@@ -11,6 +11,7 @@ group value, unknown key) exit with Hydra's status 1 and its message, which name
 from __future__ import annotations
 
 import math
+import shutil
 
 import numpy as np
 import pytest
@@ -210,3 +211,27 @@ def test_multi_line_load_errors_are_folded_into_one_line(tmp_path):
     assert str(info.value) == (f"checkpoint {tmp_path / 'ckpt.pt'} does not match this config: Error(s) in loading "
                                "state_dict for MLP:; size mismatch for 0.weight: [32, 31] vs [16, 31]; size mismatch "
                                "for 0.bias (+2 more)")
+
+
+def test_a_run_folder_belongs_to_one_run(trained, tmp_path):
+    """A fresh run into a finished run's folder, or a resume from one of its older checkpoints, is refused."""
+    folder = tmp_path / "finished"
+    shutil.copytree(trained, folder)
+    with pytest.raises(ConfigError, match=r"already holds a run \(checkpoints/ckpt_.*\): continue it with resume="):
+        run(compose_cfg(QUIET + ["seed=2"]), run_dir=folder)
+    checkpoints = sorted((folder / "checkpoints").glob("ckpt_*.pt"))
+    assert len(checkpoints) >= 2
+    with pytest.raises(CheckpointError, match=f"is older than {checkpoints[-1].name} of the same run"):
+        run(compose_cfg(QUIET + [f"resume={checkpoints[0]}"]))
+    assert sorted((folder / "checkpoints").glob("ckpt_*.pt")) == checkpoints  # nothing was touched
+
+
+def test_train_py_refuses_an_occupied_run_folder_before_hydra_writes_into_it(trained, tmp_path):
+    folder = tmp_path / "finished"
+    shutil.copytree(trained, folder)
+    (folder / ".hydra").mkdir(exist_ok=True)
+    (folder / ".hydra" / "config.yaml").write_text("the finished run's config\n")
+    proc = run_train_subprocess([*QUIET, "seed=2", f"hydra.run.dir={folder}"], cwd=tmp_path)
+    assert proc.returncode == 2, proc.stderr
+    assert "already holds a run" in proc.stderr and f"resume={folder}" in proc.stderr
+    assert (folder / ".hydra" / "config.yaml").read_text() == "the finished run's config\n"
