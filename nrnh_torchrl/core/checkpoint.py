@@ -1,12 +1,15 @@
-"""Atomic checkpoints: written to a temporary file, fsynced, then renamed over the final name.
+"""Atomic, verified checkpoints: written to a temporary file, fsynced, then renamed over the final name, with the
+file's SHA-256 beside it (``<name>.sha256``, renamed into place first).
 
-A killed run therefore leaves either the previous or the new checkpoint, never half of one; a
-checkpoint that fails to load is reported by file name and resume falls back to the previous good one.
+A killed run therefore leaves either the previous or the new checkpoint, never half of one; a checkpoint that
+fails to load, or whose bytes no longer match their recorded hash (a flipped bit inside a tensor loads without
+error otherwise), is reported by file name and resume falls back to the previous good one.
 """
 
 from __future__ import annotations
 
 import copy
+import hashlib
 import logging
 import os
 import re
@@ -24,14 +27,40 @@ _PATTERN = re.compile(r"^ckpt_(\d{10})\.pt$")
 FORMAT_VERSION = 1
 
 
-def atomic_save(obj: Any, path: Path) -> None:
-    """torch.save to ``path`` so that readers never observe a partial file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as fh:
-        torch.save(obj, fh)
+DIGEST_SUFFIX = ".sha256"
+
+
+def file_sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def digest_path(path: Path) -> Path:
+    return path.with_name(path.name + DIGEST_SUFFIX)
+
+
+def _write_synced(path: Path, write: Callable[[Any], None]) -> None:
+    with open(path, "wb") as fh:
+        write(fh)
         fh.flush()
         os.fsync(fh.fileno())
+
+
+def atomic_save(obj: Any, path: Path, digest: bool = True) -> None:
+    """torch.save to ``path`` so that readers never observe a partial file; with ``digest``, its SHA-256 goes to
+    ``<path>.sha256`` (moved into place before the file: a crash between the two leaves a hash without its file, or
+    an old file beside a new hash, which loading then refuses, never an unverified new file)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    _write_synced(tmp, lambda fh: torch.save(obj, fh))
+    if digest:
+        tmp_digest = digest_path(tmp)
+        hexdigest = file_sha256(tmp)
+        _write_synced(tmp_digest, lambda fh: fh.write(hexdigest.encode() + b"\n"))
+        os.replace(tmp_digest, digest_path(path))
     os.replace(tmp, path)
     dir_fd = os.open(path.parent, os.O_RDONLY)
     try:
@@ -45,6 +74,12 @@ def load_checkpoint(path: Path) -> dict:
     path = Path(path)
     if not path.is_file():
         raise CheckpointError(f"checkpoint {path} does not exist")
+    recorded = digest_path(path)
+    if recorded.is_file():
+        expected = recorded.read_text().strip()
+        if file_sha256(path) != expected:
+            raise CheckpointError(f"checkpoint {path} does not match the SHA-256 recorded in {recorded.name} (its "
+                                  "bytes changed after it was written: the file is damaged)")
     try:
         state = torch.load(path, map_location="cpu", weights_only=False)
     except Exception as exc:  # truncated zip, bad pickle, ...
@@ -75,6 +110,7 @@ class CheckpointManager:
         atomic_save(state, path)
         for old in self.list()[: -self.keep]:
             old.unlink(missing_ok=True)
+            digest_path(old).unlink(missing_ok=True)
         return path
 
     def latest_good(self) -> tuple[Path, dict] | None:

@@ -164,7 +164,7 @@ def training_command(run: Path) -> str | None:
 
 def _write_file(root: Path, name: str, role: str, obj: Mapping) -> dict:
     rel = f"{name}/{role}.pt"
-    atomic_save(obj, root / rel)
+    atomic_save(obj, root / rel, digest=False)  # the manifest holds the zoo's hashes
     return {"path": rel, "sha256": sha256_of(root / rel), "bytes": (root / rel).stat().st_size}
 
 

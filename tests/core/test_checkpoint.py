@@ -71,3 +71,31 @@ def test_compact_replay_round_trip(stored):
     b = copy.sample()
     assert torch.equal(a["observation"], b["observation"]) and torch.equal(a["next", "done"], b["next", "done"])
     assert torch.equal(rb.storage[: len(rb)]["observation"], copy.storage[: len(copy)]["observation"])
+
+
+def test_a_flipped_byte_inside_a_tensor_is_caught_by_the_recorded_hash(tmp_path):
+    """The damage torch.load cannot see: the zip is intact, one weight changed. The hash refuses the file, and
+    resume falls back to the previous checkpoint."""
+    manager = CheckpointManager(tmp_path, keep=3)
+    weights = torch.arange(4096, dtype=torch.float32)
+    manager.save({"w": weights}, 100)
+    path = manager.save({"w": weights + 1}, 200)
+    data = bytearray(path.read_bytes())
+    offset = data.find((weights + 1)[2048:2049].numpy().tobytes())
+    assert offset > 0
+    data[offset] ^= 0x01
+    path.write_bytes(bytes(data))
+    (tmp_path / "unverified.pt").write_bytes(bytes(data))
+    assert not torch.equal(torch.load(tmp_path / "unverified.pt", weights_only=True)["w"], weights + 1)  # loads!
+    with pytest.raises(CheckpointError, match=r"does not match the SHA-256 recorded in ckpt_0000000200.pt.sha256"):
+        load_checkpoint(path)
+    found, state = manager.latest_good()
+    assert found.name == "ckpt_0000000100.pt" and torch.equal(state["w"], weights)
+
+
+def test_old_checkpoints_go_with_their_hashes(tmp_path):
+    manager = CheckpointManager(tmp_path, keep=1)
+    manager.save({"x": 1}, 1)
+    manager.save({"x": 2}, 2)
+    assert sorted(p.name for p in (tmp_path / "checkpoints").iterdir()) == ["ckpt_0000000002.pt",
+                                                                            "ckpt_0000000002.pt.sha256"]

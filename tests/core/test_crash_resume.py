@@ -161,7 +161,7 @@ def test_broken_newest_checkpoints_fall_back_to_the_last_good_one(reference, tmp
     shutil.copytree(reference, run_dir)
     (run_dir / "summary.json").unlink()
     ckpts = run_dir / "checkpoints"
-    assert sorted(p.name for p in ckpts.iterdir()) == [f"ckpt_{f:010d}.pt" for f in (400, 500, 600)]
+    assert sorted(p.name for p in ckpts.glob("*.pt")) == [f"ckpt_{f:010d}.pt" for f in (400, 500, 600)]
     newest, second = ckpts / f"ckpt_{600:010d}.pt", ckpts / f"ckpt_{500:010d}.pt"
     newest.write_bytes(newest.read_bytes()[:4096])
     second.write_bytes(random.Random(1).randbytes(second.stat().st_size))
@@ -169,8 +169,8 @@ def test_broken_newest_checkpoints_fall_back_to_the_last_good_one(reference, tmp
     proc = run_train_subprocess([f"resume={run_dir}", f"hydra.run.dir={tmp_path / 'resume'}"], cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr[-3000:]
     out = proc.stdout + proc.stderr
-    for broken in (newest, second):
-        assert f"checkpoint {broken} is truncated or corrupt" in out and "falling back" in out
+    for broken in (newest, second):  # their recorded SHA-256 no longer matches
+        assert f"checkpoint {broken} does not match the SHA-256" in out and "falling back" in out
     assert "resuming" in out and "ckpt_0000000400.pt (400 frames)" in out
     _assert_same_run(run_dir, reference)
 

@@ -137,7 +137,7 @@ def test_warm_up_fine_tunes_and_reports_deltas(trained, tmp_path):
     assert row["before"]["n"] == row["after"]["n"] == 2
     assert row["delta_success_rate"] == pytest.approx(row["after"]["success_rate"] - row["before"]["success_rate"])
     # the weights moved
-    old = torch.load(sorted((trained / "checkpoints").iterdir())[-1], weights_only=False)["learner"]["loss"]
+    old = torch.load(sorted((trained / "checkpoints").glob("ckpt_*.pt"))[-1], weights_only=False)["learner"]["loss"]
     new = torch.load(ft["checkpoint"], weights_only=False)["learner"]["loss"]
     actor = [k for k in old if "actor" in k and k.endswith("weight")][0]
     assert not torch.equal(old[actor], new[actor])
