@@ -4,6 +4,7 @@ and exit 2."""
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -14,12 +15,32 @@ from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 
 
 def run_or_exit(job: Callable[[DictConfig], object], cfg: DictConfig) -> None:
-    """Run ``job(cfg)``; a ConfigError or CheckpointError prints ``error: <message>`` and exits with status 2."""
+    """Run ``job(cfg)``; a ConfigError or CheckpointError prints ``error: <message>`` and exits with status 2,
+    removing the run folder Hydra made for it when the refused job left nothing in it but Hydra's own files."""
     try:
         job(cfg)
     except (ConfigError, CheckpointError) as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
+        _remove_if_only_hydra_files()
         sys.exit(2)
+
+
+def _remove_if_only_hydra_files() -> None:
+    try:
+        from hydra.core.hydra_config import HydraConfig
+
+        run_dir = Path(HydraConfig.get().runtime.output_dir)
+    except ValueError:  # not under Hydra
+        return
+    hydra_own = {".hydra", f"{HydraConfig.get().job.name}.log"}
+    if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= hydra_own:
+        import logging
+        import shutil
+
+        logging.shutdown()  # the job's log file is open
+        shutil.rmtree(run_dir, ignore_errors=True)
+        with contextlib.suppress(OSError):  # the date folder, when this was its only run
+            run_dir.parent.rmdir()
 
 
 def refuse_occupied_run_dir_argv(argv: list[str]) -> None:

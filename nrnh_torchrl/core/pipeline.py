@@ -12,7 +12,7 @@ from nrnh_torchrl.core.checkpoint import resolve_resume
 from nrnh_torchrl.core.config_check import check_config
 from nrnh_torchrl.core.learner import set_threads
 from nrnh_torchrl.core.rng import seed_everything
-from nrnh_torchrl.core.run_logger import hydra_run_dir, refuse_occupied_run_dir
+from nrnh_torchrl.core.run_logger import hydra_run_dir, refuse_occupied_run_dir, run_lock
 from nrnh_torchrl.core.runners import RUNNERS
 from nrnh_torchrl.core.summary import results_table, write_summary
 
@@ -48,26 +48,26 @@ def run(cfg: DictConfig, run_dir: Path | None = None) -> dict:
     if resume is None:
         refuse_occupied_run_dir(run_dir)
     runner = RUNNERS.get(plain["algo"].get("kind", "offpolicy"))
-    run_dir.mkdir(parents=True, exist_ok=True)
-    set_threads(plain["threads"])
-    seed_everything(int(plain["seed"]))
-    env_cfg, reward_cfg = plain["env"], plain.get("reward")
-    intended = env_cfg.get("intended_reward")
-    if intended and reward_cfg and reward_cfg.get("name") != intended:
-        log.warning("env=%s is meant for reward=%s, running with reward=%s", env_cfg["name"], intended,
-                    reward_cfg.get("name"))
-    t0 = time.perf_counter()
-    result = runner(plain, run_dir, resume)
-    summary = {
-        "env": env_cfg["name"],
-        "algo": plain["algo"]["name"],
-        "reward": (reward_cfg or {}).get("name"),
-        "seed": int(plain["seed"]),
-        **result,
-        "wall_time_s": time.perf_counter() - t0,
-        "run_dir": str(run_dir),
-        "resumed_from": plain.get("resume"),
-    }
-    write_summary(run_dir, summary)
-    print(results_table(summary), flush=True)
-    return summary
+    with run_lock(run_dir):
+        set_threads(plain["threads"])
+        seed_everything(int(plain["seed"]))
+        env_cfg, reward_cfg = plain["env"], plain.get("reward")
+        intended = env_cfg.get("intended_reward")
+        if intended and reward_cfg and reward_cfg.get("name") != intended:
+            log.warning("env=%s is meant for reward=%s, running with reward=%s", env_cfg["name"], intended,
+                        reward_cfg.get("name"))
+        t0 = time.perf_counter()
+        result = runner(plain, run_dir, resume)
+        summary = {
+            "env": env_cfg["name"],
+            "algo": plain["algo"]["name"],
+            "reward": (reward_cfg or {}).get("name"),
+            "seed": int(plain["seed"]),
+            **result,
+            "wall_time_s": time.perf_counter() - t0,
+            "run_dir": str(run_dir),
+            "resumed_from": plain.get("resume"),
+        }
+        write_summary(run_dir, summary)
+        print(results_table(summary), flush=True)
+        return summary

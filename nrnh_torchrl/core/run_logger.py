@@ -6,9 +6,11 @@ finite are dropped here, at one place, before any backend sees them.
 
 from __future__ import annotations
 
+import fcntl
 import math
 import os
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
 from torchrl.record.loggers import Logger
@@ -119,6 +121,7 @@ def hydra_run_dir() -> Path:
         return path
 
 
+LOCK_FILE = ".lock"
 # what a finished or interrupted run leaves in its folder (Hydra's own .hydra/ and the log do not count)
 RUN_ARTEFACTS = ("summary.json", "checkpoints/ckpt_*.pt", "phases/*.pt", "trifold_config.json", "curriculum_state.json",
                  "*/checkpoints/ckpt_*.pt")
@@ -133,3 +136,29 @@ def refuse_occupied_run_dir(run_dir: Path) -> None:
         more = f" (+{len(found) - 2} more)" if len(found) > 2 else ""
         raise ConfigError(f"run folder {run_dir} already holds a run ({', '.join(found[:2])}{more}): continue it with "
                           f"resume={run_dir}, or give this run another folder (hydra.run.dir=...)")
+
+
+@contextmanager
+def run_lock(run_dir: Path) -> Iterator[None]:
+    """Hold ``<run dir>/.lock`` for the life of a run, so that two processes never write one folder (two resumes
+    at once would log every row twice). An OS lock (``flock``): a killed process's lock goes with it, so no stale
+    lock is ever left to clear by hand."""
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    fh = open(run_dir / LOCK_FILE, "a+")  # noqa: SIM115  (held open for the whole run)
+    try:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            fh.seek(0)
+            lines = fh.read().split()
+            holder = " ".join(lines[-2:]) if lines else "another process"
+            raise ConfigError(f"run folder {run_dir} is in use by {holder}: wait for it to finish, or give this "
+                              "run another folder") from None
+        fh.seek(0)
+        fh.truncate()
+        fh.write(f"process {os.getpid()}\n")
+        fh.flush()
+        yield
+    finally:
+        fh.close()

@@ -23,7 +23,7 @@ from nrnh_torchrl.core.config_check import check_config
 from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.core.learner import set_threads
 from nrnh_torchrl.core.rng import rng_state, seed_everything, set_rng_state
-from nrnh_torchrl.core.run_logger import make_logger
+from nrnh_torchrl.core.run_logger import make_logger, run_lock
 from nrnh_torchrl.core.summary import write_summary
 from nrnh_torchrl.nrnh.handover import TwinNets, build_twin_nets
 from nrnh_torchrl.nrnh.learning_level import level_for
@@ -156,7 +156,8 @@ def trifold_job(cfg: DictConfig, run_dir: Path | None = None) -> dict:
     eval_env = make_car_env(env_cfg, plain.get("reward"), eval_seed, cnn2)
     logger = make_logger(plain["logger"], run_dir, f"{plain['env']['name']}_trifold_{algo['name']}_s{seed}")
     try:
-        return _run_phases(plain, run_dir, done, phases, init, train_env, eval_env, cnn2, logger, t0)
+        with run_lock(run_dir):
+            return _run_phases(plain, run_dir, done, phases, init, train_env, eval_env, cnn2, logger, t0)
     finally:
         logger.close()
         for env in (train_env, eval_env):

@@ -31,7 +31,7 @@ from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner, set_threads
 from nrnh_torchrl.core.offpolicy import OffPolicyPhase, make_replay
 from nrnh_torchrl.core.rng import seed_everything
-from nrnh_torchrl.core.run_logger import hydra_run_dir, make_logger, refuse_occupied_run_dir
+from nrnh_torchrl.core.run_logger import hydra_run_dir, make_logger, refuse_occupied_run_dir, run_lock
 from nrnh_torchrl.core.summary import write_summary
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
 from nrnh_torchrl.spherenav.gate import Gate, GateDecision
@@ -324,7 +324,8 @@ def curriculum_job(cfg: DictConfig) -> dict:
     run_dir.mkdir(parents=True, exist_ok=True)
     set_threads(plain["threads"])
     seed_everything(int(plain["seed"]))
-    summary = Curriculum(plain, run_dir, state).run()
+    with run_lock(run_dir):
+        summary = Curriculum(plain, run_dir, state).run()
     write_summary(run_dir, summary)
     _write_text(run_dir / "curriculum.md", curriculum_markdown(summary, plain["curriculum"].get("thesis")))
     print(curriculum_table(summary), flush=True)

@@ -235,3 +235,29 @@ def test_train_py_refuses_an_occupied_run_folder_before_hydra_writes_into_it(tra
     assert proc.returncode == 2, proc.stderr
     assert "already holds a run" in proc.stderr and f"resume={folder}" in proc.stderr
     assert (folder / ".hydra" / "config.yaml").read_text() == "the finished run's config\n"
+
+
+def test_a_refused_config_leaves_no_run_folder(tmp_path):
+    proc = run_train_subprocess([*QUIET, "train.total_frames=-1"], cwd=tmp_path)
+    assert proc.returncode == 2 and "train.total_frames=-1 is invalid" in proc.stderr
+    assert not list((tmp_path / "outputs").glob("*/*")), list((tmp_path / "outputs").rglob("*"))
+
+
+def test_two_processes_never_write_one_run_folder(trained, tmp_path):
+    """A second process on a folder in use (here: this test holds its lock) is refused; the lock dies with its
+    holder, so nothing stale is left once it is released."""
+    import fcntl
+
+    folder = tmp_path / "busy"
+    shutil.copytree(trained, folder)
+    with open(folder / ".lock", "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        fh.write("process 12345\n")
+        fh.flush()
+        proc = run_train_subprocess([f"resume={folder}", "train.total_frames=300"], cwd=tmp_path)
+        assert proc.returncode == 2, proc.stderr[-2000:]
+        assert f"run folder {folder} is in use by process 12345" in proc.stderr
+    from nrnh_torchrl.core.run_logger import run_lock
+
+    with run_lock(folder):  # released: the next process takes it
+        assert "process" in (folder / ".lock").read_text()
