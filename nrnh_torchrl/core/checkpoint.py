@@ -55,13 +55,19 @@ def atomic_save(obj: Any, path: Path, digest: bool = True) -> None:
     an old file beside a new hash, which loading then refuses, never an unverified new file)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    _write_synced(tmp, lambda fh: torch.save(obj, fh))
-    if digest:
-        tmp_digest = digest_path(tmp)
-        hexdigest = file_sha256(tmp)
-        _write_synced(tmp_digest, lambda fh: fh.write(hexdigest.encode() + b"\n"))
-        os.replace(tmp_digest, digest_path(path))
-    os.replace(tmp, path)
+    tmp_digest = digest_path(tmp)
+    try:
+        _write_synced(tmp, lambda fh: torch.save(obj, fh))
+        if digest:
+            hexdigest = file_sha256(tmp)
+            _write_synced(tmp_digest, lambda fh: fh.write(hexdigest.encode() + b"\n"))
+            os.replace(tmp_digest, digest_path(path))
+        os.replace(tmp, path)
+    except OSError as exc:  # a full disk or a folder made read-only: nothing half-written stays behind
+        tmp.unlink(missing_ok=True)
+        tmp_digest.unlink(missing_ok=True)
+        raise CheckpointError(f"could not write {path} ({exc.strerror or exc}); the files written before it are "
+                              "intact: free the space (or fix the folder's permissions) and resume the run") from exc
     dir_fd = os.open(path.parent, os.O_RDONLY)
     try:
         os.fsync(dir_fd)

@@ -144,8 +144,12 @@ def run_lock(run_dir: Path) -> Iterator[None]:
     at once would log every row twice). An OS lock (``flock``): a killed process's lock goes with it, so no stale
     lock is ever left to clear by hand."""
     run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    fh = open(run_dir / LOCK_FILE, "a+")  # noqa: SIM115  (held open for the whole run)
+    try:
+        run_dir.mkdir(parents=True, exist_ok=True)
+        fh = open(run_dir / LOCK_FILE, "a+")  # noqa: SIM115  (held open for the whole run)
+    except OSError as exc:  # checked before any simulator starts, not at the first checkpoint
+        raise ConfigError(f"run folder {run_dir} is not writable ({exc.strerror or exc}); give the run a folder it "
+                          "can write (hydra.run.dir=...)") from exc
     try:
         try:
             fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)

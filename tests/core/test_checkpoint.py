@@ -99,3 +99,42 @@ def test_old_checkpoints_go_with_their_hashes(tmp_path):
     manager.save({"x": 2}, 2)
     assert sorted(p.name for p in (tmp_path / "checkpoints").iterdir()) == ["ckpt_0000000002.pt",
                                                                             "ckpt_0000000002.pt.sha256"]
+
+
+def test_a_full_disk_stops_with_one_line_and_loses_nothing(tmp_path, monkeypatch):
+    import errno
+
+    manager = CheckpointManager(tmp_path, keep=3)
+    first = manager.save({"w": torch.ones(3)}, 100)
+
+    def full_disk(obj, fh):
+        fh.write(b"part of a checkpoint")
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(torch, "save", full_disk)
+    with pytest.raises(CheckpointError, match=r"could not write .*ckpt_0000000200.pt \(No space left on device\); "
+                                              r"the files written before it are intact"):
+        manager.save({"w": torch.zeros(3)}, 200)
+    monkeypatch.undo()
+    names = sorted(p.name for p in (tmp_path / "checkpoints").iterdir())
+    assert names == ["ckpt_0000000100.pt", "ckpt_0000000100.pt.sha256"]  # no .tmp, the earlier one intact
+    assert torch.equal(load_checkpoint(first)["w"], torch.ones(3))
+
+
+def test_a_read_only_run_folder_is_refused_before_the_run_starts(tmp_path):
+    import os
+
+    from nrnh_torchrl.core.errors import ConfigError
+    from nrnh_torchrl.core.run_logger import run_lock
+
+    folder = tmp_path / "ro"
+    folder.mkdir()
+    folder.chmod(0o500)
+    try:
+        if os.access(folder, os.W_OK):
+            pytest.skip("this user writes into read-only folders (root without a capability drop)")
+        with pytest.raises(ConfigError, match="is not writable"):
+            with run_lock(folder):
+                pass
+    finally:
+        folder.chmod(0o700)
