@@ -12,7 +12,7 @@ from nrnh_torchrl.core.checkpoint import resolve_resume
 from nrnh_torchrl.core.config_check import check_config
 from nrnh_torchrl.core.learner import set_threads
 from nrnh_torchrl.core.rng import seed_everything
-from nrnh_torchrl.core.run_logger import hydra_run_dir, refuse_occupied_run_dir, run_lock
+from nrnh_torchrl.core.run_logger import hydra_run_dir, refuse_occupied_run_dir, run_lock, trim_csv_logs
 from nrnh_torchrl.core.runners import RUNNERS
 from nrnh_torchrl.core.summary import results_table, write_summary
 
@@ -49,6 +49,8 @@ def run(cfg: DictConfig, run_dir: Path | None = None) -> dict:
         refuse_occupied_run_dir(run_dir)
     runner = RUNNERS.get(plain["algo"].get("kind", "offpolicy"))
     with run_lock(run_dir):
+        if resume is not None and trim_csv_logs(run_dir, int(resume["state"]["progress"]["frames"])):
+            log.info("CSV logs cut back to the checkpoint's %d frames", resume["state"]["progress"]["frames"])
         set_threads(plain["threads"])
         seed_everything(int(plain["seed"]))
         env_cfg, reward_cfg = plain["env"], plain.get("reward")

@@ -104,6 +104,30 @@ def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogg
     )
 
 
+def trim_csv_logs(run_dir: Path, frames: int) -> int:
+    """Cut every CSV scalar log of a run back to the rows at or before ``frames`` (the checkpoint a resume starts
+    from): the killed process logged past it, and the resumed one logs those steps again, so without this a step
+    would appear twice. Returns the number of rows removed. TensorBoard and wandb files are append-only; a resumed
+    run's steps there repeat the lost stretch (their viewers show the later value)."""
+    removed = 0
+    for path in Path(run_dir).glob("logs/*/scalars/**/*.csv"):
+        lines = path.read_text().splitlines()
+        kept = [line for line in lines if line and _csv_step(line) <= frames]
+        if len(kept) != len(lines):
+            removed += len(lines) - len(kept)
+            tmp = path.with_name(path.name + ".tmp")
+            tmp.write_text("".join(f"{line}\n" for line in kept))
+            os.replace(tmp, path)
+    return removed
+
+
+def _csv_step(line: str) -> float:
+    try:
+        return float(line.split(",", 1)[0])
+    except ValueError:  # a header or a torn last line
+        return math.inf
+
+
 def exp_name(plain: dict) -> str:
     """The logger's experiment name of one run: ``<env>_<algo>_s<seed>``."""
     return f"{plain['env']['name']}_{plain['algo']['name']}_s{plain['seed']}"

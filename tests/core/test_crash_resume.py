@@ -214,3 +214,31 @@ def test_killed_after_the_final_checkpoint_does_not_evaluate_twice(tmp_path):
     resumed = run(compose_cfg([f"resume={tmp_path}"]))
     assert resumed["eval_history"] == full["eval_history"] and len(full["eval_history"]) == 2
     assert resumed["eval"] == full["eval"] and resumed["checkpoints"] == full["checkpoints"]
+
+
+def test_csv_logs_after_a_resume_match_an_uninterrupted_run(tmp_path):
+    """A process killed after logging past its last checkpoint: the resumed run cuts its CSV logs back to that
+    checkpoint, so every step appears once, with the values of an uninterrupted run."""
+    from nrnh_torchrl.core.pipeline import run
+    from tests.conftest import compose_cfg
+
+    overrides = [a for a in TINY if not a.startswith("logger")] + [
+        "logger=csv", "train.save_replay_buffer=true", "++train.exact_resume=true"]
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    run(compose_cfg(overrides), run_dir=whole)
+    run(compose_cfg(overrides), run_dir=killed)
+    last = sorted((killed / "checkpoints").glob("ckpt_*.pt"))[-1]  # as if killed just before writing it
+    last.unlink()
+    last.with_name(last.name + ".sha256").unlink()
+    (killed / "summary.json").unlink()
+    run(compose_cfg([f"resume={killed}"]))
+
+    def logs(root: Path) -> dict[str, str]:
+        return {str(p.relative_to(root)): p.read_text() for p in sorted(root.glob("logs/*/scalars/**/*.csv"))}
+
+    got, want = logs(killed), logs(whole)
+    assert got and got.keys() == want.keys()
+    for name, text in got.items():
+        steps = [line.split(",")[0] for line in text.splitlines()]
+        assert len(steps) == len(set(steps)), f"{name}: a step appears twice"
+        assert text == want[name], name
