@@ -12,6 +12,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.core.pipeline import run as train_run
 from nrnh_torchrl.core.registry import Registry
 from nrnh_torchrl.evaluation.suite_run import evaluate_job
@@ -46,6 +47,8 @@ def job_name(cfg: DictConfig) -> str:
 
 
 def run_job(cfg: DictConfig) -> object:
+    if cfg.get("resume") == "":  # `resume=` typed without a value would otherwise start a fresh default run
+        raise ConfigError("resume= is empty; expected a run folder or a checkpoint file (resume=<run dir>)")
     return JOBS.get(job_name(cfg))(cfg)
 
 

@@ -97,8 +97,14 @@ def observation_layout(env_cfg: Mapping, reward_cfg: Mapping | None) -> tuple[tu
 def check_compatible(ckpt: LoadedCheckpoint, env_cfg: Mapping) -> None:
     """Raise CheckpointError when ``env_cfg`` observes differently from the env the checkpoint was trained on."""
     trained_shape, trained_features = ckpt.observation_layout
-    shape, features = observation_layout(env_cfg, ckpt.config.get("reward"))
     name = env_cfg.get("name", env_cfg.get("id"))
+    trained_env = ckpt.config["env"]
+    if _family(trained_env) != _family(env_cfg):  # another robot: its reward terms would not even build here
+        shape, _ = observation_layout(env_cfg, None)
+        raise CheckpointError(f"checkpoint {ckpt.path} is a {trained_env.get('id')} agent "
+                              f"(env {trained_env.get('name')!r}, observations of shape {trained_shape}); env "
+                              f"{name!r} is {env_cfg.get('id')} (observations of shape {shape})")
+    shape, features = observation_layout(env_cfg, ckpt.config.get("reward"))
     if shape != trained_shape:
         raise CheckpointError(f"checkpoint {ckpt.path} was trained on observations of shape {trained_shape}; "
                               f"env {name!r} gives shape {shape}")
@@ -106,6 +112,16 @@ def check_compatible(ckpt: LoadedCheckpoint, env_cfg: Mapping) -> None:
         raise CheckpointError(f"checkpoint {ckpt.path} was trained on observation features and frame "
                               f"{list(trained_features)}; "
                               f"env {name!r} gives {list(features)}")
+
+
+_ROBOT_OF_ID = {"SphereNav-v0": "spherenav", "SphereNavMixture-v0": "spherenav", "CarSearch-v0": "car",
+                "UR3Reach-v0": "ur3"}
+
+
+def _family(env_cfg: Mapping) -> str:
+    """The robot an env config simulates (the curriculum's stage mixture is SphereNav too)."""
+    env_id = str(env_cfg.get("id", ""))
+    return _ROBOT_OF_ID.get(env_id, str(env_cfg.get("family") or env_id))
 
 
 @dataclass

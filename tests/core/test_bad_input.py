@@ -261,3 +261,10 @@ def test_two_processes_never_write_one_run_folder(trained, tmp_path):
 
     with run_lock(folder):  # released: the next process takes it
         assert "process" in (folder / ".lock").read_text()
+
+
+def test_an_empty_resume_is_refused_rather_than_starting_a_fresh_run(tmp_path):
+    from nrnh_torchrl.jobs import run_job
+
+    with pytest.raises(ConfigError, match="resume= is empty; expected a run folder or a checkpoint file"):
+        run_job(compose_cfg([*QUIET, "resume="]))

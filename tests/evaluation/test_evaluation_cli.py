@@ -171,3 +171,15 @@ def test_incompatible_env_and_folder_without_checkpoints(trained, tmp_path):
     shutil.copytree(trained / "checkpoints", curriculum / "stage5" / "checkpoints")
     with pytest.raises(CheckpointError, match="stage folders with checkpoints: stage5"):
         evaluate_in_process([f"checkpoint={curriculum}"], tmp_path / "c")
+
+
+def test_another_robots_checkpoint_names_both_envs(tmp_path):
+    """A UR3 DQN agent on a SphereNav suite: one line naming both envs and shapes, not a reward-term error."""
+    run_dir = tmp_path / "ur3"
+    ur3 = [a for a in TINY if not a.startswith(("env", "algo.hidden"))] + [
+        "env=ur3_reach", "algo=dqn", "algo.hidden_sizes=[16,16]", "logger=none", "train.total_frames=200"]
+    run(compose_cfg(ur3), run_dir=run_dir)
+    expected = (r"is a UR3Reach-v0 agent \(env 'ur3_reach', observations of shape \(3,\)\); "
+                r"env 'spherenav_stage5:ZS-D1' is SphereNav-v0 \(observations of shape \(31,\)\)")
+    with pytest.raises(CheckpointError, match=expected):
+        evaluate_in_process([f"checkpoint={run_dir}", "only=[ZS-D1]", *SHORT], tmp_path / "out")
