@@ -8,12 +8,12 @@ loadable whatever the code's module layout.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
+from nrnh_torchrl.core.checkpoint import file_sha256 as sha256_of
 from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 
 PREFIX = "zoo:"
@@ -54,14 +54,6 @@ class ZooEntry:
             raise CheckpointError(f"zoo entry {self.name!r}: {spec['path']} has SHA-256 {digest[:16]}..., the manifest "
                                   f"records {spec['sha256'][:16]}... (the file is damaged or the manifest is stale)")
         return path
-
-
-def sha256_of(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def is_zoo(target: object) -> bool:
