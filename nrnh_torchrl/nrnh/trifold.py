@@ -134,8 +134,6 @@ def _start(cfg: DictConfig, run_dir: Path | None) -> tuple[dict, Path, list[Path
     run_dir = Path(run_dir) if run_dir is not None else hydra_run_dir()
     plain = OmegaConf.to_container(cfg, resolve=True)
     refuse_occupied_run_dir(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
-    (run_dir / CONFIG_FILE).write_text(json.dumps(plain, indent=1))
     return plain, run_dir, []
 
 
@@ -146,6 +144,9 @@ def trifold_job(cfg: DictConfig, run_dir: Path | None = None) -> dict:
     phases = _validate(plain)
     algo, seed = plain["algo"], int(plain["seed"])
     init = _init_weights(plain["pipeline"], phases) if not done else plain.get("init_path")
+    if not done:  # written once every start-up check has passed: a refused config leaves no run behind
+        run_dir.mkdir(parents=True, exist_ok=True)
+        (run_dir / CONFIG_FILE).write_text(json.dumps(plain, indent=1))
     set_threads(plain["threads"])
     seed_everything(seed)
     t0 = time.perf_counter()
