@@ -96,3 +96,15 @@ def test_the_car_agent_exports_with_its_cnns(tmp_path):
     report = json.loads((tmp_path / "export_report.json").read_text())
     assert report["ok"] and report["actor_inputs"] == 10
     assert {"car_decision", "car_actor", "cnn2", "cnn1", "car_target"} <= set(report["graphs"])
+
+
+@pytest.mark.parametrize("name", [n for n in NAMES if entry(n).kind == "offpolicy"])
+def test_spherenav_agents_run_a_suite_and_export(name, tmp_path):
+    from nrnh_torchrl.evaluation.compose import evaluate_config
+    from nrnh_torchrl.evaluation.suite_run import run_suite
+    from nrnh_torchrl.export.cli import main
+
+    result = run_suite(evaluate_config("trained_env", [f"checkpoint=zoo:{name}", "episodes=2", "workers=1",
+                                                       "plots=false"]), tmp_path / "eval")
+    assert result["checkpoint"] == f"zoo:{name}" and result["configurations"][0]["n"] == 2
+    assert main([f"checkpoint=zoo:{name}", "decisions=2", "real=2", f"out={tmp_path / 'export'}"]) == 0
