@@ -107,6 +107,8 @@ def nrnh_table6_job(cfg: DictConfig) -> dict:
         commands[run] = "python train.py " + " ".join(args)
         if (run_dir / "summary.json").is_file():
             return run, 0  # finished earlier: the job can be re-run to fill in what is missing
+        if (run_dir / "trifold_config.json").is_file():  # started and killed: it continues where it stopped
+            args = [f"resume={run_dir}", f"hydra.run.dir={run_dir}"]
         code = _run(args, run_dir / "stdout.log")
         log.info("nrnh_table6 %s %s seed %s -> exit %d", group, method, seed, code)
         return run, code

@@ -9,13 +9,15 @@ times ``env.params.max_steps`` frames (episodes that leave A_search early make t
 from __future__ import annotations
 
 import copy
+import json
 import logging
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
+from nrnh_torchrl.core.checkpoint import CheckpointManager
 from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.ur3.smoothing import path_report
 from nrnh_torchrl.ur3.solutions import best_solution, read_episodes
@@ -80,6 +82,16 @@ def seed_row(method: str, seed: int, summary: Mapping, run_dir: Path, job: Mappi
                  "caption": f"seed {seed}, δ {sol.delta_pct:.2f} %"}
 
 
+def _finished_or_run(run: Callable[..., dict], cfg: DictConfig, run_dir: Path) -> dict:
+    """A run of the table: its summary when it finished earlier (the job can be re-run into the same
+    ``output_dir`` to fill in what is missing), its continuation when it was killed, else a fresh run."""
+    if (run_dir / "summary.json").is_file():
+        return json.loads((run_dir / "summary.json").read_text())
+    if CheckpointManager(run_dir).list():
+        cfg.resume = str(run_dir)
+    return run(cfg, run_dir=run_dir)
+
+
 def ur3_table3_job(cfg: DictConfig) -> dict:
     from nrnh_torchrl.core.pipeline import run
     from nrnh_torchrl.core.run_logger import hydra_run_dir
@@ -93,7 +105,7 @@ def ur3_table3_job(cfg: DictConfig) -> dict:
     for method in job["methods"]:
         for seed in job["seeds"]:
             run_dir = out / "runs" / f"{method}_s{seed}"
-            summary = run(run_config(cfg, method, seed, job["episodes"][method], run_dir), run_dir=run_dir)
+            summary = _finished_or_run(run, run_config(cfg, method, seed, job["episodes"][method], run_dir), run_dir)
             row, paths = seed_row(method, int(seed), summary, run_dir, job)
             rows.append(row)
             log.info("ur3_table3 %s seed %s: delta %s %%, points %s", method, seed, row.get("delta_pct"),

@@ -45,3 +45,18 @@ def test_best_solution_prefers_smaller_error_then_fewer_points():
     # episode 3's 1 % point lies outside A_search; episodes 1 and 2 tie on 20 %, episode 2 gets there in 3 points
     assert (best.episode, best.points, best.delta_pct) == (2, 3, 20.0)
     assert best.path.tolist() == [[0, 0, 0], [1, 0, 0], [2, 0, 0]]
+
+
+def test_ur3_table3_job_run_again_into_its_folder_reuses_the_finished_runs(tmp_path):
+    """A run folder belongs to one run: the job fills in what is missing instead of training over finished runs."""
+    cfg = [
+        "+experiment=ur3_table3", "ur3_table3.seeds=[1]", "ur3_table3.methods=[q_learning]",
+        "ur3_table3.episodes.q_learning=8", f"ur3_table3.output_dir={tmp_path}", "logger=none",
+    ]
+    first = json.loads(json.dumps(run_job(compose_cfg(cfg))))
+    summary = tmp_path / "runs" / "q_learning_s1" / "summary.json"
+    stamp = summary.stat().st_mtime_ns
+    second = run_job(compose_cfg(cfg))
+    assert summary.stat().st_mtime_ns == stamp  # not trained again
+    assert json.loads((tmp_path / "table3.json").read_text())["rows"][0]["episodes"] == 8
+    assert second["table_md"] == first["table_md"]
