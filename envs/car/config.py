@@ -16,6 +16,7 @@ from typing import Any
 
 from envs.car.actions import ACTION_NAMES, MacroTiming
 from envs.car.scene import Operator
+from envs.sim.arguments import UnknownArgument
 from envs.sim.car_kinematics import CarGeometry
 
 ACTION_MODES = ("discrete", "continuous")
@@ -192,5 +193,5 @@ def resolve_config(kwargs: Mapping[str, Any]) -> CarSearchConfig:
     known = [f.name for f in fields(CarSearchConfig) if f.init]
     for key in kwargs:
         if key not in known:
-            raise ValueError(f"CarSearch parameter {key!r} is not known; allowed: {', '.join(known)}")
+            raise UnknownArgument(f"CarSearch parameter {key!r} is not known; allowed: {', '.join(known)}", [key])
     return CarSearchConfig(**kwargs)

@@ -11,6 +11,8 @@ from dataclasses import dataclass, fields
 from numbers import Integral, Real
 from typing import Any
 
+from envs.sim.arguments import UnknownArgument
+
 # ``frame``: the axes the observation and the action are expressed in (see SphereNavConfig).
 FRAMES = ("world", "goal")
 # ``goal_metric``: the goal distance and direction the reward sees (see SphereNavConfig)
@@ -433,9 +435,9 @@ def resolve_config(
     overrides = dict(overrides or {})
     unknown = sorted(set(overrides) - set(CONFIG_FIELDS))
     if unknown:
-        raise ValueError(
+        raise UnknownArgument(
             f"unknown SphereNav argument(s) {unknown}; allowed: preset, stage, render_mode, "
-            f"{', '.join(CONFIG_FIELDS)}"
+            f"{', '.join(CONFIG_FIELDS)}", unknown
         )
     kwargs.update(overrides)
     return SphereNavConfig(**kwargs)

@@ -91,3 +91,20 @@ def test_frozen_eval_norm_matches_training_statistics():
     finally:
         for e in (train, fast, slow):
             e.close()
+
+
+@pytest.mark.parametrize("env_id,kwargs", [("SphereNav-v0", {"preset": "stage1"}), ("CarSearch-v0", {}),
+                                           ("UR3Reach-v0", {})])
+def test_torchrls_own_gym_wrapper_builds_every_env(env_id, kwargs):
+    """The first call of a TorchRL user: GymEnv passes frameskip and retries without it on Python's
+    unexpected-keyword error, which the envs raise for any argument they do not know."""
+    from torchrl.envs import GymEnv
+    from torchrl.envs.utils import check_env_specs
+
+    import envs  # noqa: F401  (registers the ids)
+
+    env = GymEnv(env_id, **kwargs)
+    try:
+        check_env_specs(env)
+    finally:
+        env.close()
