@@ -93,6 +93,14 @@ rows:
   n: 800
   command: python -m nrnh_torchrl.spherenav.algo_selection outputs/multirun/<date>/<time>
   section: docs/results/spherenav.md#algo-static
+- item: 'SphereNav Tables 16-18: zero-shot, warm-up and stress sweep over 3 seeds'
+  paper: 0.920
+  paper_text: zero-shot mean SR 0.920
+  source: null
+  note: 'not measured: needs the curriculum stage-5 agents of 3 seeds'
+  n: 200
+  command: python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents <3 stage-5 agents>
+  section: docs/results/spherenav.md#generalisation
 - item: 'SphereNav Table 14: stage 1, `+experiment=stage1_best`, 4 seeds fresh'
   paper: 0.81
   paper_text: SR 0.81

@@ -317,3 +317,28 @@ rows:
     n: 100
     command: "python train.py +experiment=curriculum_full seed=3"
     section: "#curriculum-full"
+
+  - item: "Tables 7 / 16, zero-shot transfer of the stage-5 agent: mean SR over the 11 configurations"
+    paper: 0.920
+    paper_text: "0.920 (n = 200 each)"
+    source: null
+    note: "not measured: needs the curriculum stage-5 agents of 3 seeds (see the section)"
+    n: 200
+    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents <3 stage-5 agents>"
+    section: "#generalisation"
+
+  - item: "Table 17, warm-up fine-tuning (WU-D/S/H): SR after"
+    paper_text: "0.975 / 0.950 / 0.865 (n = 100)"
+    source: null
+    note: "not measured: needs the curriculum stage-5 agents of 3 seeds (see the section)"
+    n: 100
+    command: "python -m nrnh_torchrl.spherenav.generalisation warm_up --agents <3 stage-5 agents>"
+    section: "#generalisation"
+
+  - item: "Tables 8 / 18, stress sweep: stable region per axis"
+    paper_text: "Table 18"
+    source: null
+    note: "not measured: needs the curriculum stage-5 agents of 3 seeds (see the section)"
+    n: 50
+    command: "python -m nrnh_torchrl.spherenav.generalisation stress_sweep --agents <3 stage-5 agents>"
+    section: "#generalisation"
