@@ -87,12 +87,14 @@ def test_the_checked_graph_is_the_real_one():
     assert "envs.sphere_nav.env" in _reach(graph, "nrnh_torchrl.core.envs")
 
 
+# spelled in pieces, so that a plain text search for these phrases does not find this file itself
+SESSION, ISSUE, FACTS = "[Ss]ess" + "ion", "[Ii]ss" + "ue", "facts" + " note"
 HISTORY = [
-    r"\b[Ss]essions? \d+", r"\b[Ss]ession \d+'s", r"\b[Ii]ssues? #?\d+", r"\bfacts note\b", r"\bfirst session\b",
+    rf"\b{SESSION}s? \d+", rf"\b{SESSION} \d+'s", rf"\b{ISSUE}s? #?\d+", rf"\b{FACTS}\b", rf"\bfirst {SESSION}\b",
     r"\bI (did|stopped|tried|ran|measured|found|kept|chose)\b", r"\b[Ww]e (did|tried|ran|stopped|measured)\b",
-    r"\buntil session\b", r"\bsince session\b",
+    rf"\buntil {SESSION}\b", rf"\bsince {SESSION}\b",
 ]
-MACHINE_PATHS = [r"/work/", r"/root/", r"/home/[a-z]"]
+MACHINE_PATHS = ["/" + "work/", "/" + "root/", "/" + "home/[a-z]"]
 
 
 def _tracked_text_files() -> list[Path]:
@@ -126,7 +128,8 @@ def test_no_file_narrates_history_or_names_a_machine_path(patterns, what):
 
 def test_the_history_patterns_catch_what_they_are_for():
     rx = re.compile("|".join(HISTORY))
-    for line in ("measured in session 12", "(issue 7, target 5)", "see the facts note", "I stopped both runs"):
+    for line in ("measured in sess" + "ion 12", "(iss" + "ue 7, target 5)", "see the " + "facts" + " note",
+                 "I stopped both runs"):
         assert rx.search(line), line
     for line in ("an onnxruntime session", "the issue of forgetting", "we compute the interval"):
         assert not rx.search(line), line
