@@ -19,6 +19,7 @@ from nrnh_torchrl.evaluation.suite_run import evaluate_job
 from nrnh_torchrl.nrnh.perception.job import perception_job
 from nrnh_torchrl.nrnh.table6 import nrnh_table6_job
 from nrnh_torchrl.nrnh.trifold import trifold_job
+from nrnh_torchrl.spherenav.curriculum import STATE_FILE as CURRICULUM_STATE_FILE
 from nrnh_torchrl.spherenav.curriculum import curriculum_job
 from nrnh_torchrl.spherenav.finetune import run_warm_up_task
 from nrnh_torchrl.ur3.table3 import ur3_table3_job
@@ -42,6 +43,8 @@ def job_name(cfg: DictConfig) -> str:
     if cfg.get("resume"):  # a resumed run is whatever its folder holds, whatever the defaults now say
         path = Path(str(cfg.resume)).expanduser()
         run_dir = path if path.is_dir() else path.parent.parent
+        if (run_dir / CURRICULUM_STATE_FILE).is_file():
+            return "curriculum"
         return "trifold" if (run_dir / "trifold_config.json").is_file() else "train"
     return "trifold" if cfg.env.get("family") == "car" else "train"
 

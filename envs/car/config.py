@@ -16,6 +16,7 @@ from typing import Any
 
 from envs.car.actions import ACTION_NAMES, MacroTiming
 from envs.car.scene import Operator
+from envs.perturb.config import CAR_OPTIONS, Perturbations, parse_perturbations
 from envs.sim.arguments import UnknownArgument
 from envs.sim.car_kinematics import CarGeometry
 
@@ -110,6 +111,8 @@ class CarSearchConfig:
     observation: tuple[str, ...] = ("ultrasonic", "collision_case")
     views_in_obs: bool = True
     reward: Mapping[str, Any] | None = None
+    # imperfect sensors and actuation (envs.perturb.config.Perturbations; all off by default)
+    perturb: Perturbations | Mapping[str, Any] | None = None
     timing: MacroTiming = field(init=False)
     geometry: CarGeometry = field(init=False)
     operator_rules: Operator | None = field(init=False)
@@ -160,6 +163,7 @@ class CarSearchConfig:
                                          self.turn_repeats, self.turn_steer))
         set_(self, "geometry", CarGeometry(*size, self.wheelbase, self.max_steer_deg))
         set_(self, "operator_rules", _operator(self.operator))
+        set_(self, "perturb", parse_perturbations(self.perturb, "CarSearch", CAR_OPTIONS))
 
     @property
     def observation_size(self) -> int:

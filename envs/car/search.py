@@ -41,6 +41,10 @@ from envs.car.config import FEATURES, CarSearchConfig, resolve_config
 from envs.car.layouts import Block, load_layout
 from envs.car.reward import CarReward
 from envs.car.scene import Keepout, disc_is_free, sample_heading, sample_position
+from envs.perturb.actuation import DelayedCommands
+from envs.perturb.images import perturb_views
+from envs.perturb.rng import episode_generator
+from envs.perturb.sensors import RangeSensorModel
 from envs.sim.arena import FLOOR_RGBA, ObstaclePool, create_floor, create_walls
 from envs.sim.car_kinematics import advance, substeps, wrap_angle
 from envs.sim.client import PhysicsClient
@@ -142,6 +146,7 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         self._pose = (0.0, 0.0, 0.0)
         self._target_xy = (0.0, 0.0)
         self._views = np.zeros((3, h, w), dtype=np.uint8)
+        self._build_perturbations()
         self._terms = np.zeros(len(self._reward))
         self._episode_terms = np.zeros(len(self._reward))
         self._steps = 0
@@ -195,6 +200,8 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         self._last_action = -1
         self._terms[:] = 0.0
         self._episode_terms[:] = 0.0
+        if self.config.perturb is not None:
+            self._start_perturbations()
         self._sense()
         # A reset never ends an episode, so it never reports success (target_in_view still says what is seen).
         return self._observation(), self._info(success=False, collided=False, contact=False, halted=False,
@@ -205,7 +212,8 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         index = self._action_index(action)
         self._last_action = index
         cfg = self.config
-        contact, halted = self._drive(index)
+        executed = index if self._delay is None else self._delay(index)
+        contact, halted = (False, False) if executed is None else self._drive(executed)
         moved = self._operate()
         self._steps += 1
         self._sense()
@@ -241,6 +249,28 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
     def close(self) -> None:
         self._guard_close()
         self._sim.close()
+
+    # ----------------------------------------------------------------- perturbations
+    def _build_perturbations(self) -> None:
+        """The models of ``config.perturb`` that are on (None for those that are off)."""
+        pz = self.config.perturb
+        self._sonar_model = self._delay = None
+        self._image_perturbed = False
+        self._perturb_rng = np.random.default_rng(0)
+        if pz is None:
+            return
+        if pz.sonar_noise_m or pz.sonar_missed_echo:
+            self._sonar_model = RangeSensorModel(max_range=self._sonar.max_range, noise_m=pz.sonar_noise_m,
+                                                 dropout=pz.sonar_missed_echo)
+        self._image_perturbed = bool(pz.image_noise or pz.image_brightness or pz.image_contrast != 1.0
+                                     or pz.image_blur_px > 1)
+        if pz.action_delay_steps:
+            self._delay = DelayedCommands(pz.action_delay_steps)
+
+    def _start_perturbations(self) -> None:
+        self._perturb_rng = episode_generator(self.np_random)
+        if self._delay is not None:
+            self._delay.start()
 
     # ----------------------------------------------------------------- scene
     def _place_blocks(self, blocks: tuple[Block, ...]) -> None:
@@ -354,12 +384,16 @@ class CarSearchEnv(SimEnvMixin, gym.Env):
         cfg, th = self.config, self._pose[2]
         left, _, right = self._view_offsets
         ranges = self._sonar.measure((*self._head(), cfg.ultrasonic_height), (th + left, th, th + right))
+        if self._sonar_model is not None:  # what the car reads, and so what its bits and camera trigger follow
+            ranges = np.maximum(self._sonar_model(ranges, self._perturb_rng), self._sonar.min_range)
         bits = (int(ranges[0] < cfg.side_threshold), int(ranges[1] < cfg.obstacle_threshold),
                 int(ranges[2] < cfg.side_threshold))
         blocked = bool(bits[1])
         take = cfg.camera_trigger == "always" or (cfg.camera_trigger == "blocked" and blocked)
         if take:
             self._views, pixels = self.capture_views()
+            if self._image_perturbed:  # the target counts as seen by its true pixels; the views are what CNNs get
+                self._views = perturb_views(self._views, cfg.perturb, self._perturb_rng)
         else:
             self._views[:] = 0
             pixels = np.zeros(3, dtype=np.int64)

@@ -14,6 +14,10 @@ import gymnasium as gym
 import numpy as np
 import pybullet as p
 
+from envs.perturb.actuation import ContinuousActuation
+from envs.perturb.dynamics import EpisodeDynamics, draw_dynamics
+from envs.perturb.rng import episode_generator
+from envs.perturb.sensors import RangeSensorModel
 from envs.sim.arena import IDENTITY, ObstaclePool, create_floor, create_marker, create_sphere, create_walls
 from envs.sim.client import TIMESTEP, PhysicsClient
 from envs.sim.lidar import PlanarLidar
@@ -118,6 +122,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._heading = (1.0, 0.0)  # goal frame: the world direction of the observation's +x axis
         self._camera = None
         self._scene_replay: SceneReplay | None = None
+        self._build_perturbations()
 
     # ----------------------------------------------------------------- public API
     @property
@@ -148,6 +153,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._guard_reset()
         super().reset(seed=seed)
         cfg, cid = self.config, self._sim.id
+        if cfg.perturb is not None:
+            self._start_perturbations()
         self._pool.park_all()
         replay = self._scene_replay
         layout, start = self._sample_scene() if replay is None else replay.draw(self.np_random, self._sample_scene)
@@ -183,7 +190,10 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         if self._goal_frame:
             ax, ay = self._to_world(ax, ay)
         cfg, cid, robot = self.config, self._sim.id, self._robot
-        scale = cfg.force_scale
+        commanded = ax, ay
+        if self._actuation is not None:
+            ax, ay = self._actuation(np.array(commanded), self._perturb_rng).tolist()
+        scale = cfg.force_scale * self._force_factor
         if cfg.force_shield:
             scale *= min(max((self._min_lidar - SHIELD_DISTANCE) / SHIELD_SPAN, SHIELD_FLOOR), 1.0)
         force = (ax * scale, ay * scale, 0.0)
@@ -204,7 +214,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         old_x, old_y = self._position
         self._observe(state)
         hit = self._collision_code()
-        state.action_x, state.action_y = ax, ay
+        state.action_x, state.action_y = commanded
         state.step_displacement = math.hypot(self._position[0] - old_x, self._position[1] - old_y)
         state.collision = hit != HIT_NONE
         state.success = not state.collision and self._goal_distance < cfg.success_radius
@@ -240,6 +250,38 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
         self._sim.close()
 
     # ----------------------------------------------------------------- internals
+    def _build_perturbations(self) -> None:
+        """The models of ``config.perturb`` that are on (None for those that are off)."""
+        pz = self.config.perturb
+        self._lidar_model = self._actuation = None
+        self._dynamics = EpisodeDynamics()
+        self._force_factor = 1.0 if pz is None else pz.actuation_scale
+        self._perturb_rng = np.random.default_rng(0)
+        if pz is None:
+            return
+        if any((pz.lidar_noise_m, pz.lidar_noise_rel, pz.lidar_dropout, pz.lidar_quantum_m, pz.lidar_stuck)):
+            self._lidar_model = RangeSensorModel(
+                max_range=self._lidar.high, noise_m=pz.lidar_noise_m, noise_rel=pz.lidar_noise_rel,
+                dropout=pz.lidar_dropout, quantum_m=pz.lidar_quantum_m, stuck=pz.lidar_stuck)
+        if pz.action_delay_steps or pz.action_lag_s or pz.action_noise:
+            self._actuation = ContinuousActuation(dim=2, dt=self._dt, delay_steps=pz.action_delay_steps,
+                                                  lag_s=pz.action_lag_s, noise=pz.action_noise)
+
+    def _start_perturbations(self) -> None:
+        """Begin an episode's perturbations from a stream derived from (not drawn from) ``np_random``."""
+        pz, cfg = self.config.perturb, self.config
+        self._perturb_rng = rng = episode_generator(self.np_random)
+        if self._lidar_model is not None:
+            self._lidar_model.start(rng, cfg.lidar_rays)
+        if self._actuation is not None:
+            self._actuation.start()
+        if pz.randomises_dynamics:
+            self._dynamics = d = draw_dynamics(pz, rng)
+            extra = {} if d.restitution is None else {"restitution": d.restitution}
+            p.changeDynamics(self._robot, -1, mass=cfg.robot_mass * d.mass,
+                             lateralFriction=cfg.lateral_friction * d.friction, physicsClientId=self._sim.id,
+                             **extra)
+
     def _observation_layout(self) -> tuple[np.ndarray, np.ndarray]:
         """Bounds of the concatenated features; remembers where the lidar and the other features go."""
         rays = self.config.lidar_rays
@@ -289,7 +331,7 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
 
     def _move_cylinders(self) -> None:
         motion, cid, z = self._layout.motion, self._sim.id, self._pool.height / 2.0
-        motion.advance(self._dt)
+        motion.advance(self._dt * self._dynamics.obstacle_speed)
         for body, (x, y) in zip(self._cylinders, motion.positions().tolist()):
             p.resetBasePositionAndOrientation(body, (x, y, z), IDENTITY, physicsClientId=cid)
 
@@ -328,6 +370,8 @@ class SphereNavEnv(SimEnvMixin, gym.Env):
             rel, unit, vel = (d, 0.0), (float(d > 0.0), 0.0), (vx * hx + vy * hy, vy * hx - vx * hy)
         values = {"goal_rel": rel, "goal_dir": unit, "goal_dist": (d,), "velocity": vel, "position": (px, py)}
         obs = self._obs
+        if self._lidar_model is not None:  # the sensor's reading; the reward and the shield keep the true ranges
+            ranges = self._lidar_model(ranges, self._perturb_rng)
         if self._lidar_slot is not None:
             obs[self._lidar_slot] = ranges
         if self._rate_slot is not None:

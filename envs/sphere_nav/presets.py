@@ -11,6 +11,7 @@ from dataclasses import dataclass, fields
 from numbers import Integral, Real
 from typing import Any
 
+from envs.perturb.config import SPHERENAV_OPTIONS, Perturbations, parse_perturbations
 from envs.sim.arguments import UnknownArgument
 
 # ``frame``: the axes the observation and the action are expressed in (see SphereNavConfig).
@@ -99,6 +100,9 @@ class SphereNavConfig:
     direction of the cheapest way to the goal when a metre within ``path_margin`` of a box or wall costs up to
     ``1 + path_cost`` (``envs.sim.safe_path_field``). With either, the observation, success and
     ``info["goal_distance"]`` stay straight-line.
+
+    ``perturb`` (not in the thesis) makes the robot imperfect: lidar noise and faults, actuation delay, lag and
+    noise, and per-episode dynamics randomisation (:class:`envs.perturb.config.Perturbations`; all off by default).
     """
 
     arena_size: float = 10.0
@@ -138,6 +142,7 @@ class SphereNavConfig:
     legacy_ground_contact_collision: bool = False
     legacy_lidar_fraction: bool = False
     force_shield: bool = False
+    perturb: Perturbations | Mapping[str, Any] | None = None
 
     def __post_init__(self) -> None:
         set_ = object.__setattr__
@@ -204,6 +209,7 @@ class SphereNavConfig:
             )
         for name in ("legacy_ground_contact_collision", "legacy_lidar_fraction", "force_shield"):
             _bool(name, getattr(self, name))
+        set_(self, "perturb", parse_perturbations(self.perturb, "SphereNav", SPHERENAV_OPTIONS))
 
     # Derived values ("None means derived").
     @property

@@ -26,6 +26,7 @@ from torchrl.envs import (
 from torchrl.envs.transforms import VecNormV2
 
 import envs as _registered_envs  # noqa: F401  (registers our gymnasium ids)
+from envs.perturb.config import unperturbed
 from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.core.info_reader import NumpyInfoReader, info_spec_from_sample
 from nrnh_torchrl.core.plain import plain
@@ -73,6 +74,8 @@ def reward_terms(reward_cfg: Mapping) -> dict[str, Any]:
 def gym_kwargs(env_cfg: Mapping, reward_cfg: Mapping | None) -> dict[str, Any]:
     """Keyword arguments for ``gymnasium.make``: the env params, plus ``reward`` terms for our envs."""
     kwargs = dict(plain(env_cfg.get("params")) or {})
+    if "perturb" in kwargs and unperturbed(kwargs["perturb"]):
+        del kwargs["perturb"]  # every option off: no env is asked to read it (gym envs other than ours cannot)
     if env_cfg.get("accepts_reward", True) and reward_cfg is not None and reward_cfg.get("terms") is not None:
         kwargs["reward"] = reward_terms(reward_cfg)
     return kwargs

@@ -12,6 +12,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from nrnh_torchrl.evaluation.failures import FAILURE_KINDS
+from nrnh_torchrl.evaluation.robustness import DEFAULT_FRACTIONS, robustness_summary
 from nrnh_torchrl.evaluation.stress_regions import axis_regions
 
 RATES = ("success", "collision", "timeout")
@@ -148,6 +149,19 @@ def stress_summary_table(result: Mapping) -> list[str]:
     return md_table(header, rows)
 
 
+def robustness_table(result: Mapping) -> list[str]:
+    """Per perturbation axis: the unperturbed success and the strength at which each fraction of it is lost."""
+    rows_in = robustness_summary(result)
+    fractions = list(rows_in[0]["falls_below"]) if rows_in else list(DEFAULT_FRACTIONS)
+    header = ["Axis", "Strengths", "SR at 0", *(f"SR < {f:g} × SR at 0 from" for f in fractions)]
+    rows = []
+    for r in rows_in:
+        unit = f" {r['unit']}" if r["unit"] else ""
+        cells = [("none swept" if v is None else f"{v:g}{unit}") for v in r["falls_below"].values()]
+        rows.append([r["label"], ", ".join(f"{v:g}" for v in r["strengths"]) + unit, fmt(r["reference"]), *cells])
+    return md_table(header, rows)
+
+
 def warm_up_table(result: Mapping) -> list[str]:
     """Table 17: before/after fine-tuning with ΔSR and ΔCR, ours beside the thesis's."""
     header = ["Config", "Phase", "n", "SR", "SR 95% CI", "CR", "CR 95% CI", "Avg return", "ΔSR", "ΔCR",
@@ -212,6 +226,9 @@ def markdown_report(result: Mapping) -> str:
              f"n = {thesis.get('n', '–')} per configuration", ""]
     if kind == "warm_up":
         lines += ["## Warm-up fine-tuning (Table 17)", "", *warm_up_table(result), "", *warm_up_facts(result), ""]
+    elif "robustness" in result["settings"]:
+        lines += ["## Robustness by perturbation axis", "", *robustness_table(result), "",
+                  "## Configurations", "", *stress_table(result), ""]
     elif "axes" in result["settings"]:
         lines += ["## Stress sweep by axis (Table 18)", "", *stress_summary_table(result), "",
                   "## Stress sweep configurations", "", *stress_table(result), ""]

@@ -7,7 +7,8 @@ evaluations: all far below ``EVAL_SEED_BASE`` for any run seed below 10⁸. An e
     EVAL_SEED_BASE + base_seed·10 000 + suite_slot·1000 + phase·200 + index
 
 with ``index`` the configuration's row in its table (Table 7 or 8), ``suite_slot`` 0 for Table 7, 1 for
-Table 8 and 2 for the checkpoint's own env, and ``phase`` 0 for evaluation, 1 for the fresh seeds after
+Table 8, 2 for the checkpoint's own env, 3 for the unseen envs, 4 for the curriculum stages and 5 for the
+robustness suites (up to 9), and ``phase`` 0 for evaluation, 1 for the fresh seeds after
 warm-up and 2 for the warm-up training env. Each configuration thus has its own stream of starts and
 layouts; a warm-up configuration's "before" episodes are those of its zero-shot configuration, and the
 episodes inside one configuration differ because each is reset with its own seed drawn from the configuration's
@@ -34,7 +35,7 @@ def configuration_seed(base_seed: int, slot: int, index: int, phase: str = "eval
     """The seed of one configuration's episodes (see the module docstring)."""
     if isinstance(base_seed, bool) or not isinstance(base_seed, int) or not 0 <= base_seed < MAX_BASE_SEED:
         raise ConfigError(f"seed={base_seed!r} is invalid; allowed: an integer in [0, {MAX_BASE_SEED})")
-    if not 0 <= slot < 5 or not 0 <= index < 200 or phase not in PHASES:
+    if not 0 <= slot < 10 or not 0 <= index < 200 or phase not in PHASES:
         raise ConfigError(f"no evaluation seed for slot={slot}, index={index}, phase={phase!r}")
     return EVAL_SEED_BASE + base_seed * 10_000 + slot * 1000 + PHASES[phase] * 200 + index
 
@@ -76,17 +77,25 @@ def entry_env(base: Mapping, entry_id: str, params: Mapping, extra: Mapping | No
     return env
 
 
+def _set_param(params: Mapping, dotted: str, value: object) -> dict:
+    """``params`` with ``dotted`` (``n_dynamic``, or ``perturb.lidar_noise_m`` for a nested option) set to value."""
+    head, _, rest = dotted.partition(".")
+    out = dict(params)
+    out[head] = _set_param(dict(out.get(head) or {}), rest, value) if rest else value
+    return out
+
+
 def _table_rows(suite: Mapping) -> list[tuple[str, str, dict, str, float | None]]:
-    """(id, axis, params, description, swept value) of every configuration, in table order."""
-    if "axes" in suite:
-        rows = []
-        for axis, spec in suite["axes"].items():
-            for value in spec["values"]:
-                rid = f"{spec['prefix']}-{spec['format'].format(value)}"
-                rows.append((rid, axis, {**suite["fixed"], spec["param"]: value}, spec.get("label", axis), value))
-        return rows
-    return [(cid, row["axis"], dict(row["params"]), row.get("description", ""), None)
-            for cid, row in suite["configurations"].items()]
+    """(id, axis, params, description, swept value) of every configuration, in table order: the swept axes
+    first, then the listed configurations (a suite may have either or both)."""
+    rows = []
+    for axis, spec in (suite.get("axes") or {}).items():
+        for value in spec["values"]:
+            rid = f"{spec['prefix']}-{spec['format'].format(value)}"
+            rows.append((rid, axis, _set_param(suite["fixed"], spec["param"], value), spec.get("label", axis), value))
+    rows += [(cid, row["axis"], dict(row["params"]), row.get("description", ""), None)
+             for cid, row in (suite.get("configurations") or {}).items()]
+    return rows
 
 
 def _select(ids: Sequence[str], only: Sequence[str] | None, suite: str) -> set[str]:
@@ -118,9 +127,12 @@ def _evaluate_suite(suite: Mapping, seed: int, only: Sequence[str] | None, extra
         raise ConfigError(f"suite.base={suite.get('base')!r} is invalid; allowed: an env config or 'checkpoint'")
     keep = _select([r[0] for r in rows], only, suite["name"])
     slot = int(suite.get("seed_slot", 0))
+    # ``same_episodes``: every configuration replays one set of episodes (seeds), so they compare paired
+    same = bool(suite.get("same_episodes", False))
     return [
         SuiteEntry(id=rid, axis=axis, env=entry_env(suite["base"], rid, params, extra),
-                   seed=configuration_seed(seed, slot, k), params=params, description=desc, value=value,
+                   seed=configuration_seed(seed, slot, 0 if same else k), params=params, description=desc,
+                   value=value,
                    thesis=_thesis(suite, rid))
         for k, (rid, axis, params, desc, value) in enumerate(rows) if rid in keep
     ]

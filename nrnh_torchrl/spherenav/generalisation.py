@@ -196,7 +196,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("outputs/generalisation"))
     parser.add_argument("--from-results", action="store_true", help="only rebuild the tables from results.json")
     parser.add_argument("overrides", nargs="*", help="evaluate.py overrides, e.g. episodes=200 workers=2")
-    args = parser.parse_args(argv)
+    args = parser.parse_intermixed_args(argv)
     try:
         if not args.from_results:
             run_table(args.table, [a for a in args.agents.split(",") if a], args.out, args.overrides)
