@@ -57,6 +57,10 @@ def test_resume_picks_the_job_of_the_run_folder(tmp_path):
     (tmp_path / "car" / "trifold_config.json").write_text("{}")
     assert job_name(compose_cfg([f"resume={tmp_path / 'sphere'}"])) == "train"
     assert job_name(compose_cfg([f"resume={tmp_path / 'car'}"])) == "trifold"
+    (tmp_path / "curriculum").mkdir()
+    (tmp_path / "curriculum" / "curriculum_state.json").write_text("{}")
+    # a curriculum run resumes as one, whatever the default job now is
+    assert job_name(compose_cfg([f"resume={tmp_path / 'curriculum'}"])) == "curriculum"
 
 
 def test_phase_and_order_overrides_compose():

@@ -47,6 +47,8 @@ def test_zero_shot_over_seeds(agents, tmp_path):
     # the table is rebuilt from the kept results alone
     md.unlink()
     assert main(["zero_shot", "--from-results", "--out", str(tmp_path)]) == 0 and md.read_text() == text
+    # options and evaluate.py overrides may come in any order, as the module's usage line writes them
+    assert main(["zero_shot", "--out", str(tmp_path), "episodes=3", "--from-results"]) == 0
 
 
 def test_stress_sweep_reports_the_regions_per_axis(agents, tmp_path):
