@@ -9,11 +9,17 @@ takes three views [left, front, right] and ``car_decision.onnx`` (CNN2 → actor
 is cut into 4 equal bins → forward / left / right / back. ``car_target.onnx`` (CNN1), when exported, says whether
 the target is in a view. SphereNav: ``policy.onnx`` maps the raw 31-float observation to the 2-D action.
 
-Run ``python robot_loop.py <export dir> --check`` to make one decision on zero inputs without a robot.
+Run ``python robot_loop.py <export dir> --check`` to make one decision on zero inputs without a robot, and
+``python robot_loop.py <export dir> --sim 20 [--perturb '{"lidar_noise_m": 0.05, "action_delay_steps": 2}']``
+to let the exported SphereNav policy drive 20 episodes of its training env in simulation (this repository's
+``envs/``, gymnasium and PyBullet, still no torch), under the same perturbations as ``evaluate.py
+suite=robustness`` (envs/perturb/config.py lists them).
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -139,11 +145,67 @@ def check(export_dir: str | Path) -> str:
     return f"car blocked decision {value:+.4f} -> {command}; free decision {brain.decide(1.0, None)[1]}"
 
 
-if __name__ == "__main__":
-    if len(sys.argv) == 3 and sys.argv[2] == "--check":
-        print(check(sys.argv[1]))
-    elif len(sys.argv) == 2:
-        car_loop(sys.argv[1])
+def simulate(export_dir: str | Path, episodes: int, perturb: dict | None = None, seed: int = 0) -> dict:
+    """Simulated mode: ``policy.onnx`` drives ``episodes`` episodes of the env it was exported from (its id and
+    params in ``export_report.json``), with ``perturb`` applied by the env; returns the outcome counts."""
+    import gymnasium as gym
+
+    import envs  # noqa: F401  (registers the gymnasium ids)
+
+    d = Path(export_dir)
+    report = json.loads((d / "export_report.json").read_text())
+    if "env_config" not in report:
+        raise ValueError(f"{d / 'export_report.json'} names no env (a car export or an older one); --sim drives "
+                         "SphereNav policies exported by python -m nrnh_torchrl.export")
+    env_cfg = report["env_config"]
+    params = {**env_cfg["params"], "perturb": perturb} if perturb else dict(env_cfg["params"])
+    env = gym.make(env_cfg["id"], disable_env_checker=True, **params)
+    brain = SphereNavBrain(d)
+    counts = {"episodes": episodes, "success": 0, "collision": 0, "timeout": 0}
+    try:
+        for k in range(episodes):
+            obs, _ = env.reset(seed=seed + k)
+            while True:
+                action = np.clip(brain.decide(obs), -1.0, 1.0)
+                obs, _, terminated, truncated, info = env.step(action)
+                if terminated or truncated:
+                    outcome = "success" if info["success"] else "collision" if info["collision"] else "timeout"
+                    counts[outcome] += 1
+                    break
+    finally:
+        env.close()
+    return counts
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="python robot_loop.py", description=__doc__.splitlines()[0])
+    parser.add_argument("export_dir")
+    parser.add_argument("--check", action="store_true", help="one decision on zero inputs, without a robot")
+    parser.add_argument("--sim", type=int, metavar="EPISODES", help="drive the policy in simulation")
+    parser.add_argument("--perturb", default=None, help="JSON mapping of perturbations for --sim")
+    parser.add_argument("--seed", type=int, default=0, help="first episode seed for --sim")
+    args = parser.parse_args(argv)
+    if args.sim is not None:
+        if args.sim < 1:
+            print(f"error: --sim {args.sim} is invalid; allowed: a number of episodes >= 1", file=sys.stderr)
+            return 2
+        try:
+            perturb = json.loads(args.perturb) if args.perturb else None
+            print(json.dumps(simulate(args.export_dir, args.sim, perturb, args.seed)))
+        except (ValueError, TypeError) as exc:  # json.JSONDecodeError is a ValueError
+            message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            print(f"error: {message}", file=sys.stderr)
+            return 2
+        return 0
+    if args.perturb is not None:
+        print("error: --perturb applies to --sim only", file=sys.stderr)
+        return 2
+    if args.check:
+        print(check(args.export_dir))
     else:
-        print("usage: python robot_loop.py <export dir> [--check]", file=sys.stderr)
-        sys.exit(2)
+        car_loop(args.export_dir)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

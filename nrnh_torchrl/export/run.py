@@ -16,6 +16,7 @@ import torch
 from torch import nn
 
 from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.plain import plain
 from nrnh_torchrl.export.car import (
     RANDOM_ACTOR,
     CarDecision,
@@ -90,6 +91,8 @@ def export_policy(checkpoint: str | Path, out_dir: str | Path, decisions: int = 
             report = _header("policy", decisions) | {
                 "checkpoint": str(policy.checkpoint.path), "frames": policy.checkpoint.frames,
                 "algo": cfg["algo"]["name"], "env": cfg["env"].get("name"),
+                # what deploy/robot_loop.py --sim rebuilds to drive the exported policy in simulation
+                "env_config": {"id": cfg["env"]["id"], "params": plain(cfg["env"].get("params")) or {}},
                 "hidden_sizes": list(cfg["algo"]["hidden_sizes"]), "observation_normalisation": policy.normalisation,
                 "real_inputs": f"{real} observations of env {cfg['env'].get('name')!r} under uniformly random actions",
             }

@@ -290,3 +290,21 @@ def test_an_actor_that_reads_the_previous_action_exports_and_runs_on_the_robot(c
     assert proc.returncode == 0, proc.stderr
     uses, blocked, free = proc.stdout.split()
     assert uses == "True" and abs(float(blocked) - after_left) <= TOL and abs(float(free) - free_first) <= TOL
+
+
+def test_robot_loop_drives_the_exported_policy_in_simulation_under_perturbations(policy_export):
+    out, report = policy_export
+    assert report["env_config"]["id"] == "SphereNav-v0"
+    loop = [sys.executable, str(ROOT / "deploy" / "robot_loop.py"), str(out), "--sim", "2"]
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    clean = subprocess.run(loop, capture_output=True, text=True, timeout=300, env=env)
+    assert clean.returncode == 0, clean.stderr
+    counts = json.loads(clean.stdout.strip().splitlines()[-1])
+    assert counts["episodes"] == 2 and counts["success"] + counts["collision"] + counts["timeout"] == 2
+    perturbed = subprocess.run([*loop, "--perturb", '{"lidar_noise_m": 0.05, "action_delay_steps": 2}'],
+                               capture_output=True, text=True, timeout=300, env=env)
+    assert perturbed.returncode == 0, perturbed.stderr
+    bad = subprocess.run([*loop, "--perturb", '{"lidar_noise_m": -1}'], capture_output=True, text=True,
+                         timeout=300, env=env)
+    assert bad.returncode == 2
+    assert "perturb.lidar_noise_m=-1 is invalid" in bad.stderr.strip().splitlines()[-1]
