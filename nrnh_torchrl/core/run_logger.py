@@ -7,6 +7,7 @@ finite are dropped here, at one place, before any backend sees them.
 from __future__ import annotations
 
 import fcntl
+import json
 import math
 import os
 from collections.abc import Iterator, Mapping
@@ -62,11 +63,16 @@ def sweep_group() -> str | None:
     return "_".join(Path(str(hydra_cfg.sweep.dir)).parts[-2:])
 
 
-def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogger:
+def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str, resume_step: int | None = None) -> MetricLogger:
     """Build the configured backend; wandb runs offline unless ``logger.mode=online``.
 
     wandb's group is ``logger.group``, or in a multirun the sweep's :func:`sweep_group`, so that one sweep's runs
     sit together in the wandb UI; the derived group is written into ``logger_cfg`` (see below).
+
+    ``resume_step`` (a resumed run: the frames of the checkpoint it starts from): TensorBoard is told to drop what
+    the killed process logged after that step (a ``SessionLog.START`` purge event, TensorBoard's own mechanism for
+    restarted jobs), so each step shows once; wandb continues the folder's run (one run id per folder, in
+    ``<run dir>/wandb_run_id``) instead of starting a second one.
     """
     backend = logger_cfg.get("backend", "none")
     if backend not in BACKENDS:
@@ -80,7 +86,10 @@ def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogg
     if backend == "tensorboard":
         from torchrl.record.loggers import TensorboardLogger
 
-        return MetricLogger(TensorboardLogger(exp_name=exp_name, log_dir=str(run_dir / "logs")))
+        board = TensorboardLogger(exp_name=exp_name, log_dir=str(run_dir / "logs"))
+        if resume_step is not None:
+            purge_after(board.experiment, resume_step)
+        return MetricLogger(board)
     from torchrl.record.loggers import WandbLogger
 
     mode = logger_cfg.get("mode", "offline")
@@ -94,6 +103,8 @@ def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogg
     return MetricLogger(
         WandbLogger(
             exp_name=exp_name,
+            id=_wandb_run_id(run_dir, exp_name),
+            resume="allow",
             offline=mode == "offline",
             save_dir=str(run_dir),
             project=logger_cfg.get("project", "nrnh-torchrl"),
@@ -104,11 +115,34 @@ def make_logger(logger_cfg: Mapping, run_dir: Path, exp_name: str) -> MetricLogg
     )
 
 
+def purge_after(writer: object, step: int) -> None:
+    """Make TensorBoard discard the events of earlier files logged after ``step`` (a resumed run logs them again)."""
+    from tensorboard.compat.proto.event_pb2 import Event, SessionLog
+
+    writer.file_writer.add_event(Event(step=step + 1, session_log=SessionLog(status=SessionLog.START)))
+    writer.flush()
+
+
+def _wandb_run_id(run_dir: Path, exp_name: str) -> str:
+    """The wandb run id of one run folder and experiment, made on first use and kept for resumes."""
+    import secrets
+
+    path = Path(run_dir) / "wandb_run_id"
+    ids = json.loads(path.read_text()) if path.is_file() else {}
+    if exp_name not in ids:
+        ids[exp_name] = secrets.token_hex(4)
+        Path(run_dir).mkdir(parents=True, exist_ok=True)
+        tmp = path.with_name(path.name + ".tmp")
+        tmp.write_text(json.dumps(ids, indent=1) + "\n")
+        os.replace(tmp, path)
+    return ids[exp_name]
+
+
 def trim_csv_logs(run_dir: Path, frames: int) -> int:
     """Cut every CSV scalar log of a run back to the rows at or before ``frames`` (the checkpoint a resume starts
     from): the killed process logged past it, and the resumed one logs those steps again, so without this a step
-    would appear twice. Returns the number of rows removed. TensorBoard and wandb files are append-only; a resumed
-    run's steps there repeat the lost stretch (their viewers show the later value)."""
+    would appear twice. Returns the number of rows removed. TensorBoard's files are append-only: :func:`purge_after`
+    hides the same rows there."""
     removed = 0
     for path in Path(run_dir).glob("logs/*/scalars/**/*.csv"):
         lines = path.read_text().splitlines()

@@ -36,7 +36,8 @@ def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
     logger = None
     try:
         parts = build_algorithm(plain["algo"], train_env)
-        logger = make_logger(plain["logger"], run_dir, exp_name(plain))
+        resume_step = None if resume is None else int(resume["state"]["progress"]["frames"])
+        logger = make_logger(plain["logger"], run_dir, exp_name(plain), resume_step)
         phase = OffPolicyPhase(plain, run_dir, train_env, eval_env, parts, logger, reward_term_names(train_env),
                                env_factory=partial(make_env, env_cfg, reward_cfg, seed, plain["obs_norm"]))
         restore_or_raise(phase.load_state_dict, resume)

@@ -216,7 +216,8 @@ def run_tabular(plain: dict, run_dir: Path, resume: dict | None) -> dict:
     if isinstance(plain["algo"]["episodes"], bool) or not isinstance(plain["algo"]["episodes"], int) \
             or plain["algo"]["episodes"] < 1:
         raise ConfigError(f"algo.episodes={plain['algo']['episodes']!r} is invalid; expected an integer >= 1")
-    logger = make_logger(plain["logger"], run_dir, exp_name(plain))
+    resume_step = None if resume is None else int(resume["state"]["progress"]["frames"])
+    logger = make_logger(plain["logger"], run_dir, exp_name(plain), resume_step)
     job = None
     try:
         job = TabularRun(plain, run_dir, logger)

@@ -242,3 +242,37 @@ def test_csv_logs_after_a_resume_match_an_uninterrupted_run(tmp_path):
         steps = [line.split(",")[0] for line in text.splitlines()]
         assert len(steps) == len(set(steps)), f"{name}: a step appears twice"
         assert text == want[name], name
+
+
+def test_tensorboard_logs_after_a_resume_show_each_step_once_with_the_uninterrupted_values(tmp_path):
+    """The same kill for TensorBoard: its event files are append-only, so the resumed run writes TensorBoard's
+    purge event, and TensorBoard's reader then shows each step once, with the values of an uninterrupted run."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    from nrnh_torchrl.core.pipeline import run
+    from tests.conftest import compose_cfg
+
+    overrides = [a for a in TINY if not a.startswith("logger")] + [
+        "logger=tensorboard", "train.save_replay_buffer=true", "++train.exact_resume=true"]
+    whole, killed = tmp_path / "whole", tmp_path / "killed"
+    run(compose_cfg(overrides), run_dir=whole)
+    run(compose_cfg(overrides), run_dir=killed)
+    last = sorted((killed / "checkpoints").glob("ckpt_*.pt"))[-1]
+    last.unlink()
+    last.with_name(last.name + ".sha256").unlink()
+    (killed / "summary.json").unlink()
+    run(compose_cfg([f"resume={killed}"]))
+
+    def scalars(root: Path) -> dict[str, list[tuple[int, float]]]:
+        (folder,) = [p for p in (root / "logs").iterdir() if p.is_dir()]
+        acc = EventAccumulator(str(folder), purge_orphaned_data=True)
+        acc.Reload()
+        return {tag: [(e.step, round(e.value, 5)) for e in acc.Scalars(tag)] for tag in acc.Tags()["scalars"]}
+
+    got, want = scalars(killed), scalars(whole)
+    assert got and got.keys() == want.keys()
+    assert len(list((killed / "logs").rglob("events.out.tfevents.*"))) == 2  # the killed and the resumed process
+    for tag, points in got.items():
+        steps = [s for s, _ in points]
+        assert len(steps) == len(set(steps)), f"{tag}: a step appears twice"
+        assert points == want[tag], tag
