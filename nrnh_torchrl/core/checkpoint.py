@@ -13,18 +13,21 @@ import hashlib
 import logging
 import os
 import re
+import shutil
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import torch
 
-from nrnh_torchrl.core.errors import CheckpointError
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 
 log = logging.getLogger(__name__)
 CKPT_DIR = "checkpoints"
 _PATTERN = re.compile(r"^ckpt_(\d{10})\.pt$")
 FORMAT_VERSION = 1
+# the checkpoint size estimate is rough (pickling overhead, counters, the RNG states): ask for this much more
+DISK_MARGIN = 1.25
 
 
 DIGEST_SUFFIX = ".sha256"
@@ -93,6 +96,22 @@ def load_checkpoint(path: Path) -> dict:
     if not isinstance(state, dict) or state.get("format") != FORMAT_VERSION:
         raise CheckpointError(f"checkpoint {path} is not an nrnh-torchrl checkpoint (format {FORMAT_VERSION})")
     return state
+
+
+def check_disk_room(run_dir: Path, checkpoint_bytes: int, keep: int) -> None:
+    """Refuse to start when the run folder's disk cannot hold ``keep`` + 1 checkpoints of about
+    ``checkpoint_bytes`` (a new checkpoint is written in full before the oldest kept one is removed), counting
+    the checkpoints already there; better one line now than a full disk hours into the run."""
+    run_dir = Path(run_dir)
+    existing = sum(p.stat().st_size for p in CheckpointManager(run_dir).list())
+    need = (max(1, int(keep)) + 1) * int(checkpoint_bytes * DISK_MARGIN) - existing
+    probe = run_dir if run_dir.exists() else next(p for p in run_dir.parents if p.exists())
+    free = shutil.disk_usage(probe).free
+    if need > free:
+        mb = 1024 * 1024
+        raise ConfigError(f"run folder {run_dir}: {free / mb:.1f} MB free, but {keep} kept checkpoints plus the one "
+                          f"being written need about {need / mb:.1f} MB ({checkpoint_bytes / mb:.1f} MB each); free "
+                          "space, lower train.keep_checkpoints, or set train.save_replay_buffer=false")
 
 
 class CheckpointManager:

@@ -32,7 +32,12 @@ from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.core.async_collection import async_batches
-from nrnh_torchrl.core.checkpoint import CheckpointManager, compact_replay_state, expand_replay_state
+from nrnh_torchrl.core.checkpoint import (
+    CheckpointManager,
+    check_disk_room,
+    compact_replay_state,
+    expand_replay_state,
+)
 from nrnh_torchrl.core.envs import OBS_KEY, RAW_OBS_KEY, copy_obs_stats, gym_unwrapped, obs_normalizer, raw_replay
 from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.core.learner import Learner
@@ -345,12 +350,26 @@ class OffPolicyPhase:
         if rows is not None and rows.numel():
             self.replay.extend(rows)
 
+    def checkpoint_bytes(self) -> int:
+        """About how large one checkpoint is: the loss module's tensors, Adam's two moments per parameter, and the
+        replay buffer's filled rows when ``train.save_replay_buffer`` keeps them (at most ``algo.buffer_size``)."""
+        module = self.parts.loss
+        params = sum(p.numel() * p.element_size() for p in module.parameters())
+        buffers = sum(b.numel() * b.element_size() for b in module.buffers())
+        size = 3 * params + buffers
+        if self.cfg["train"]["save_replay_buffer"]:
+            frame = self.train_env.fake_tensordict()
+            per_row = sum(t.numel() * t.element_size() for t in frame.values(True, True))
+            size += int(self.cfg["algo"]["buffer_size"]) * per_row
+        return size
+
     def run(self, final_eval: bool = True) -> dict:
         """Train to ``train.total_frames`` (or until ``stop_fn``), then evaluate on ``eval.final_episodes``."""
         tr, ev = self.cfg["train"], self.cfg["eval"]
         total = int(tr["total_frames"])
         fpb = int(tr["frames_per_batch"])
         remaining = total - self.progress.frames
+        check_disk_room(self.run_dir, self.checkpoint_bytes(), int(tr["keep_checkpoints"]))
         start = time.perf_counter()
         if remaining > 0 and not self.progress.stopped_early:
             self._collect(remaining, fpb, total, tr, ev)

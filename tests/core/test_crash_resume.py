@@ -276,3 +276,23 @@ def test_tensorboard_logs_after_a_resume_show_each_step_once_with_the_uninterrup
         steps = [s for s, _ in points]
         assert len(steps) == len(set(steps)), f"{tag}: a step appears twice"
         assert points == want[tag], tag
+
+
+def test_a_disk_too_small_for_the_kept_checkpoints_is_refused_at_start_up(tmp_path, monkeypatch):
+    """Free space for train.keep_checkpoints + 1 checkpoints is checked before training, not found out mid-run."""
+    import shutil as _shutil
+
+    from nrnh_torchrl.core import checkpoint
+    from nrnh_torchrl.core.errors import ConfigError
+    from nrnh_torchrl.core.pipeline import run
+    from tests.conftest import compose_cfg
+
+    real = _shutil.disk_usage
+    monkeypatch.setattr(checkpoint.shutil, "disk_usage", lambda p: real(p)._replace(free=2_000_000))
+    with pytest.raises(ConfigError, match=r"MB free, but 3 kept checkpoints plus the one being written need about"):
+        run(compose_cfg(IN_PROCESS + ["algo.buffer_size=20000"]), run_dir=tmp_path)
+    assert not list(tmp_path.glob("checkpoints/*.pt"))
+    # the same disk holds a run that keeps no replay buffer (its checkpoints are far smaller)
+    small = [a for a in IN_PROCESS if "replay_buffer" not in a and "exact_resume" not in a]
+    summary = run(compose_cfg(small + ["train.total_frames=200"]), run_dir=tmp_path / "small")
+    assert summary["frames"] == 200
