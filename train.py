@@ -17,7 +17,8 @@ def main(cfg: DictConfig) -> None:
 if __name__ == "__main__":
     import sys
 
-    from nrnh_torchrl.core.cli import refuse_occupied_run_dir_argv
+    from nrnh_torchrl.core.cli import refuse_occupied_run_dir_argv, resume_in_place_argv
 
     refuse_occupied_run_dir_argv(sys.argv[1:])
+    sys.argv[1:] = resume_in_place_argv(sys.argv[1:])
     main()

@@ -32,6 +32,8 @@ def _remove_if_only_hydra_files() -> None:
         run_dir = Path(HydraConfig.get().runtime.output_dir)
     except ValueError:  # not under Hydra
         return
+    if HydraConfig.get().output_subdir is None:  # a resume writing into its run's own folder: never remove it
+        return
     hydra_own = {".hydra", f"{HydraConfig.get().job.name}.log"}
     if run_dir.is_dir() and {p.name for p in run_dir.iterdir()} <= hydra_own:
         import logging
@@ -59,6 +61,21 @@ def refuse_occupied_run_dir_argv(argv: list[str]) -> None:
                 except ConfigError as exc:
                     print(f"error: {exc}", file=sys.stderr, flush=True)
                     sys.exit(2)
+
+
+def resume_in_place_argv(argv: list[str]) -> list[str]:
+    """``resume=<run>`` without ``hydra.run.dir=``: Hydra would make a second, dated folder for the resumed
+    process and send its log there. Point Hydra at the run's own folder instead, with no ``.hydra/`` of its own
+    (the run's composed config stays the one it started with), so the log continues in ``<run>/train.log``."""
+    resume = [a.split("=", 1)[1] for a in argv if a.startswith(("resume=", "+resume="))]
+    if not resume or not resume[-1] or any(a.startswith("hydra.run.dir=") for a in argv) or \
+            any(a in ("-m", "--multirun") for a in argv):
+        return argv
+    target = Path(resume[-1]).expanduser()
+    run_dir = target if target.is_dir() else target.parent.parent if target.parent.name == "checkpoints" else None
+    if run_dir is None or not run_dir.is_dir():
+        return argv  # the job's own check says what is wrong with it
+    return [*argv, f"hydra.run.dir={run_dir}", "hydra.output_subdir=null"]
 
 
 def report_or_exit(make: Callable[[], Mapping[str, Path]]) -> int:

@@ -10,6 +10,7 @@ group value, unknown key) exit with Hydra's status 1 and its message, which name
 
 from __future__ import annotations
 
+import json
 import math
 import shutil
 
@@ -268,3 +269,27 @@ def test_an_empty_resume_is_refused_rather_than_starting_a_fresh_run(tmp_path):
 
     with pytest.raises(ConfigError, match="resume= is empty; expected a run folder or a checkpoint file"):
         run_job(compose_cfg([*QUIET, "resume="]))
+
+
+def test_resume_without_a_run_dir_logs_into_the_run_folder_and_makes_no_second_one(trained, tmp_path):
+    folder = tmp_path / "killed"
+    shutil.copytree(trained, folder)
+    (folder / ".hydra").mkdir(exist_ok=True)
+    (folder / ".hydra" / "config.yaml").write_text("the run's own config\n")
+    last = sorted((folder / "checkpoints").glob("ckpt_*.pt"))[-1]
+    last.unlink()  # as if killed before its last checkpoint
+    last.with_name(last.name + ".sha256").unlink()
+    (folder / "summary.json").unlink()
+    proc = run_train_subprocess([f"resume={folder}"], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert not (tmp_path / "outputs").exists()  # no dated folder for the resumed process
+    assert (folder / ".hydra" / "config.yaml").read_text() == "the run's own config\n"
+    assert "resuming" in (folder / "train.log").read_text()
+    assert json.loads((folder / "summary.json").read_text())["frames"] == 200
+    # a run killed before its first checkpoint holds only Hydra's files: its refused resume must not remove it
+    early = tmp_path / "early"
+    (early / ".hydra").mkdir(parents=True)
+    (early / "train.log").write_text("the first minutes of a run\n")
+    refused = run_train_subprocess([f"resume={early}"], cwd=tmp_path)
+    assert refused.returncode == 2 and "no loadable checkpoint" in refused.stderr
+    assert (early / "train.log").read_text().startswith("the first minutes of a run")
