@@ -9,6 +9,7 @@ and starting the same command again gives the reference result.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import random
@@ -296,3 +297,50 @@ def test_a_disk_too_small_for_the_kept_checkpoints_is_refused_at_start_up(tmp_pa
     small = [a for a in IN_PROCESS if "replay_buffer" not in a and "exact_resume" not in a]
     summary = run(compose_cfg(small + ["train.total_frames=200"]), run_dir=tmp_path / "small")
     assert summary["frames"] == 200
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 64 MiB tmpfs made for the test; skipped where this machine may not mount one."""
+    mount = tmp_path / "disk"
+    mount.mkdir()
+    made = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64m", "tmpfs", str(mount)], capture_output=True,
+                          text=True)
+    if made.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here ({made.stderr.strip() or 'mount failed'})")
+    try:
+        yield mount
+    finally:
+        subprocess.run(["umount", "-l", str(mount)], capture_output=True)
+
+
+def test_a_disk_that_fills_mid_run_stops_in_one_line_and_loses_nothing(reference, small_disk, tmp_path):
+    """The disk fills after the first checkpoint: the run stops at the next one with one line (exit 2), the first
+    checkpoint stays whole and verified, no ``.tmp`` is left, and once space is freed the run resumes to the
+    uninterrupted result."""
+    from nrnh_torchrl.core.checkpoint import load_checkpoint
+
+    run_dir = small_disk / "run"
+    proc = _start(run_dir, tmp_path)
+    first = _ckpt(run_dir, 1)
+    t0 = time.monotonic()
+    while not first.with_name(first.name + ".sha256").exists() or not first.exists():
+        assert proc.poll() is None, proc.stderr.read()[-2000:]
+        assert time.monotonic() - t0 < 120
+        time.sleep(0.005)
+    filler = small_disk / "filler"
+    with open(filler, "wb", buffering=0) as fh:  # take every byte that is left
+        for size in (1 << 20, 4096, 1):
+            with contextlib.suppress(OSError):
+                while True:
+                    fh.write(b"\0" * size)
+    _, stderr = proc.communicate(timeout=300)
+    assert proc.returncode == 2, stderr[-2000:]
+    line = stderr.strip().splitlines()[-1]
+    assert line.startswith("error: ") and "No space left on device" in line
+    assert not list(run_dir.rglob("*.tmp")), list(run_dir.rglob("*.tmp"))
+    assert load_checkpoint(first)["progress"]["frames"] == EVERY  # whole, and its hash matches
+    filler.unlink()
+    resume = run_train_subprocess([f"resume={run_dir}"], cwd=tmp_path)
+    assert resume.returncode == 0, resume.stderr[-3000:]
+    _assert_same_run(run_dir, reference)
