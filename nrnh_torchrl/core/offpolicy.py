@@ -375,6 +375,7 @@ class OffPolicyPhase:
             self._collect(remaining, fpb, total, tr, ev)
         final = self.progress.final_eval
         if final_eval and final is None:
+            log.info("final evaluation: %d episodes", int(ev["final_episodes"]))
             final = self.evaluate(int(ev["final_episodes"]))
             self._log_eval(final)
             self.progress.final_eval = final

@@ -344,3 +344,27 @@ def test_a_disk_that_fills_mid_run_stops_in_one_line_and_loses_nothing(reference
     resume = run_train_subprocess([f"resume={run_dir}"], cwd=tmp_path)
     assert resume.returncode == 0, resume.stderr[-3000:]
     _assert_same_run(run_dir, reference)
+
+
+def test_killed_during_the_final_evaluation_resumes_to_the_uninterrupted_result(tmp_path):
+    """SIGKILL while the final evaluation runs (after the last periodic checkpoint, before the final one): the
+    resumed run evaluates again from that checkpoint and ends exactly like a run that was never killed."""
+    args = [*RUN, "eval.final_episodes=30"]
+    whole = run_train_subprocess([*args, f"hydra.run.dir={tmp_path / 'whole'}"], cwd=tmp_path)
+    assert whole.returncode == 0, whole.stderr[-3000:]
+    run_dir = tmp_path / "run"
+    env = dict(os.environ, PYTHONPATH=str(ROOT), WANDB_MODE="offline")
+    proc = subprocess.Popen([sys.executable, str(ROOT / "train.py"), *args, f"hydra.run.dir={run_dir}"],
+                            cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    log, t0 = run_dir / "train.log", time.monotonic()
+    while not (log.is_file() and "final evaluation" in log.read_text()):
+        assert proc.poll() is None, f"ended before its final evaluation: {proc.stderr.read()[-2000:]}"
+        assert time.monotonic() - t0 < 180
+        time.sleep(0.005)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    assert proc.returncode == -signal.SIGKILL and not (run_dir / "summary.json").exists()
+    assert not _ckpt(run_dir, FRAMES // EVERY).exists()  # killed before the final checkpoint
+    resume = run_train_subprocess([f"resume={run_dir}"], cwd=tmp_path)
+    assert resume.returncode == 0, resume.stderr[-3000:]
+    _assert_same_run(run_dir, tmp_path / "whole")
