@@ -16,6 +16,7 @@ critic_layer_norm: false
 # n > 1: each replay transition carries the discounted sum of n rewards and bootstraps with gamma^n
 # (nrnh_torchrl/core/n_step.py; not in the thesis, which uses 1)
 n_step: 1
-# true: SAC/TD3/DDPG losses computed on plain tensors (nrnh_torchrl/algorithms/fast_losses.py; the same maths,
-# checked against torchrl's loss in tests, about 1.5x the updates/s); false: torchrl's stock loss module
-fast_losses: false
+# true (the default): SAC/TD3/DDPG losses computed on plain tensors (nrnh_torchrl/algorithms/fast_losses.py; the
+# same maths, checked against torchrl's loss and its gradients in tests, about 1.5x the updates/s); false: torchrl's
+# stock loss module
+fast_losses: true

@@ -11,9 +11,6 @@ defaults:
   - override /reward: spherenav_controlled
   - override /algo: sac
 
-algo:
-  fast_losses: true
-
 train:
   total_frames: 300000
   init_random_frames: 5000

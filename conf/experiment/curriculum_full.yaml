@@ -9,7 +9,6 @@ defaults:
   - override /pipeline: curriculum
 
 algo:
-  fast_losses: true
   hidden_sizes: [128, 128]
 
 train:

@@ -4,9 +4,6 @@
 defaults:
   - override /pipeline: curriculum
 
-algo:
-  fast_losses: true
-
 train:
   init_random_frames: 5000
   checkpoint_every_frames: 25000

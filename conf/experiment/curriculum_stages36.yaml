@@ -8,9 +8,6 @@
 defaults:
   - override /pipeline: curriculum
 
-algo:
-  fast_losses: true
-
 train:
   init_random_frames: 5000
   checkpoint_every_frames: 20000

@@ -5,10 +5,6 @@ defaults:
   - override /reward: spherenav_curriculum
   - override /algo: sac
 
-algo:
-  # the same SAC maths on plain tensors, faster than torchrl's SACLoss (benchmarks/update_throughput.py)
-  fast_losses: true
-
 train:
   total_frames: 150000
   init_random_frames: 5000

@@ -94,10 +94,11 @@ def test_td3_critic_only_update_draws_the_same_noise(stage1_env):
     torch.testing.assert_close(fast["loss_qvalue"], ref["loss_qvalue"])
 
 
-def test_fast_path_off_by_config(stage1_env):
-    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / "sac.yaml"))
+@pytest.mark.parametrize("algo", ["sac", "td3", "ddpg"])
+def test_fast_path_is_the_default_and_the_stock_loss_one_override_away(stage1_env, algo):
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "algo" / f"{algo}.yaml"))
     cfg["hidden_sizes"] = [32, 32]
-    cfg["fast_losses"] = True
+    assert build_algorithm(cfg, stage1_env).fast_losses is not None
     cfg["fast_losses"] = False
     assert build_algorithm(cfg, stage1_env).fast_losses is None
 
