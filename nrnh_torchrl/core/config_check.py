@@ -71,6 +71,35 @@ RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
 }
 
 
+def _check_num_envs(cfg: Mapping) -> None:
+    """``train.num_envs``: an integer >= 1 dividing ``train.frames_per_batch``; with more than one env, the options
+    that follow one env's stream of steps (n-step returns, Deep SARSA's next action, failed-scene replay, the
+    collection process) are refused rather than mixing the copies' steps."""
+    n = cfg["train"].get("num_envs", 1)
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ConfigError(f"train.num_envs={n!r} is invalid; expected an integer >= 1")
+    if n == 1:
+        return
+    fpb = cfg["train"]["frames_per_batch"]
+    if fpb % n:
+        raise ConfigError(f"train.frames_per_batch={fpb} is not a multiple of train.num_envs={n}; expected a "
+                          f"multiple (each batch holds the same number of steps of every env)")
+    clashes = {
+        "algo.kind": cfg["algo"].get("kind", "offpolicy") != "offpolicy",
+        "algo.n_step": cfg["algo"].get("n_step", 1) != 1,
+        "algo.name": cfg["algo"].get("name") == "deep_sarsa",
+        "train.async_collection": bool(cfg["train"].get("async_collection", False)),
+        "train.failed_scene_replay.prob": scene_replay_settings(cfg["train"]) is not None,
+    }
+    bad = [key for key, clash in clashes.items() if clash]
+    if bad:
+        key = bad[0]
+        value = _get(cfg, key)
+        raise ConfigError(f"train.num_envs={n} cannot be combined with {key}={value!r} (it follows one env's "
+                          f"stream of steps); allowed with num_envs > 1: off-policy sac / td3 / ddpg / dqn with "
+                          "algo.n_step=1, no async collection and no failed-scene replay")
+
+
 def check_config(cfg: Mapping) -> None:
     """Raise ConfigError on the first value of the wrong type or out of range."""
     for key, (ok, allowed) in RULES.items():
@@ -79,6 +108,7 @@ def check_config(cfg: Mapping) -> None:
         value = _get(cfg, key)
         if not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid; expected {allowed}")
+    _check_num_envs(cfg)
     # optional key: ``++train.exact_resume=true`` until conf/train.yaml lists it
     if cfg["train"].get("async_collection", False) and cfg["train"].get("exact_resume", False):
         raise ConfigError("train.async_collection=true cannot be combined with train.exact_resume=true "

@@ -8,18 +8,23 @@ modules, sum rewards, and normalise observations with running statistics saved i
 from __future__ import annotations
 
 from collections.abc import Mapping
+from functools import partial
 from typing import Any
 
 import gymnasium as gym
 import torch
+from tensordict import TensorDictBase
+from torchrl.data import TensorSpec
 from torchrl.envs import (
     Compose,
     DoubleToFloat,
+    EnvBase,
     GymWrapper,
     InitTracker,
     ObservationNorm,
     RenameTransform,
     RewardSum,
+    SerialEnv,
     StepCounter,
     TransformedEnv,
 )
@@ -92,6 +97,17 @@ def make_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None) -> gym.Env:
         raise ConfigError(f"env={env_cfg.get('name', env_id)!r} (env.params / reward.terms): {exc}") from exc
 
 
+def wrapped_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None, seed: int) -> GymWrapper:
+    """One gymnasium env as a TorchRL env, reading the entries of its ``info`` dict (found at a first reset)."""
+    gym_env = make_gym_env(env_cfg, reward_cfg)
+    _, sample_info = gym_env.reset(seed=seed)
+    base = GymWrapper(gym_env)
+    spec = info_spec_from_sample(sample_info)
+    if len(spec.keys()):
+        base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
+    return base
+
+
 def make_env(
     env_cfg: Mapping,
     reward_cfg: Mapping | None,
@@ -99,6 +115,7 @@ def make_env(
     obs_norm: Mapping | None = None,
     frozen_norm: bool = False,
     lean_norm: bool = True,
+    num_envs: int = 1,
 ) -> TransformedEnv:
     """TorchRL env with StepCounter, InitTracker, DoubleToFloat, RewardSum and (optionally) observation norm.
 
@@ -106,13 +123,13 @@ def make_env(
     cost). ``frozen_norm=True`` gives an ObservationNorm instead, whose loc/scale :func:`copy_obs_stats` sets
     from a training env: an affine map, for evaluation envs that must not update statistics anyway.
     ``lean_norm=False`` gives torchrl's own VecNormV2 (benchmarks and tests compare the two).
+    ``num_envs > 1`` steps that many copies as one batched env (torchrl's ``SerialEnv``, batch size
+    ``[num_envs]``; copy k seeded from ``seed`` as ``SerialEnv`` seeds its workers), under one set of transforms.
     """
-    gym_env = make_gym_env(env_cfg, reward_cfg)
-    _, sample_info = gym_env.reset(seed=seed)
-    base = GymWrapper(gym_env)
-    spec = info_spec_from_sample(sample_info)
-    if len(spec.keys()):
-        base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
+    if num_envs > 1:
+        base = SerialEnv(num_envs, partial(wrapped_gym_env, env_cfg, reward_cfg, seed))
+    else:
+        base = wrapped_gym_env(env_cfg, reward_cfg, seed)
     transforms = [StepCounter(), InitTracker(), DoubleToFloat(), RewardSum()]
     if obs_norm is not None and obs_norm.get("enabled", True):
         dim = base.observation_spec[OBS_KEY].shape  # also right for Dict spaces (their "observation" entry)
@@ -123,7 +140,9 @@ def make_env(
             if raw_replay(obs_norm):
                 transforms.append(RenameTransform([OBS_KEY], [RAW_OBS_KEY], create_copy=True))
             running = LeanVecNorm if lean_norm else VecNormV2
-            transforms.append(running(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999))))
+            # a batched env's copies share one set of statistics (reduced over the batch dimension)
+            transforms.append(running(in_keys=[OBS_KEY], decay=float(obs_norm.get("decay", 0.9999)),
+                                      reduce_batch_dims=num_envs > 1))
     env = TransformedEnv(base, Compose(*transforms))
     env.set_seed(seed)
     return env
@@ -152,9 +171,40 @@ def copy_obs_stats(src: TransformedEnv, dst: TransformedEnv) -> None:
         b.scale.copy_(frozen.scale)
 
 
+class UnbatchedView:
+    """The specs of one copy of a batched env (``make_env(num_envs=N)``), for building networks and losses whose
+    modules must not take the batch dimension into their shapes; an unbatched env is its own view."""
+
+    def __init__(self, env: EnvBase) -> None:
+        self.env = env
+        self.batched = bool(env.batch_size)
+
+    @property
+    def action_spec(self) -> TensorSpec:
+        return self.env.action_spec[0] if self.batched else self.env.action_spec
+
+    @property
+    def observation_spec(self) -> TensorSpec:
+        return self.env.observation_spec[0] if self.batched else self.env.observation_spec
+
+    def fake_tensordict(self) -> TensorDictBase:
+        fake = self.env.fake_tensordict()
+        return fake[0] if self.batched else fake
+
+
 def gym_unwrapped(env: TransformedEnv) -> gym.Env:
-    """The gymnasium env inside a TorchRL env made by :func:`make_env`."""
-    return env.base_env._env.unwrapped
+    """The gymnasium env inside a TorchRL env made by :func:`make_env` (the first copy of a batched one)."""
+    return gym_envs(env)[0]
+
+
+def gym_envs(env: TransformedEnv) -> list[gym.Env]:
+    """Every gymnasium env inside a TorchRL env made by :func:`make_env`: one, or ``num_envs`` copies."""
+    base = env.base_env
+    if isinstance(base, SerialEnv):
+        if base.is_closed:
+            base.start()
+        return [wrapper._env.unwrapped for wrapper in base._envs]
+    return [base._env.unwrapped]
 
 
 def episode_step_limit(env: TransformedEnv | gym.Env) -> int:

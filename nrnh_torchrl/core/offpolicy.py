@@ -20,7 +20,6 @@ from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
 
-import numpy as np
 import torch
 from tensordict import TensorDict, TensorDictBase
 from torchrl.collectors import Collector
@@ -38,8 +37,8 @@ from nrnh_torchrl.core.checkpoint import (
     compact_replay_state,
     expand_replay_state,
 )
-from nrnh_torchrl.core.envs import OBS_KEY, RAW_OBS_KEY, copy_obs_stats, gym_unwrapped, obs_normalizer, raw_replay
-from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.core.envs import OBS_KEY, RAW_OBS_KEY, copy_obs_stats, gym_envs, obs_normalizer, raw_replay
+from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner
 from nrnh_torchrl.core.lr_schedule import LRSchedule
 from nrnh_torchrl.core.n_step import NStepReturns
@@ -78,8 +77,8 @@ class Progress:
 
 
 def finished_episodes(batch: TensorDictBase, term_names: list[str]) -> list[Episode]:
-    """Episodes that ended inside a collected batch (single env: batch shape [T])."""
-    nxt = batch["next"]
+    """Episodes that ended inside a collected batch (shape [T], or [num_envs, T] from a batched env)."""
+    nxt = batch.reshape(-1)["next"]
     done = nxt["done"].reshape(-1)
     out = []
     for i in torch.nonzero(done).reshape(-1).tolist():
@@ -233,7 +232,8 @@ class OffPolicyPhase:
             "rng": rng_state(),
             # the gymnasium env's own generator draws starts and layouts; without it a resumed run
             # would replay the episodes that followed the seed instead of continuing the stream
-            "env_rng": self._env_rng().bit_generator.state,
+            # one state per training env copy (one dict for a single env, as older checkpoints hold)
+            "env_rng": self._env_rng_state(),
             "scene_replay": None if self.scene_replay is None else self.scene_replay.state_dict(),
             "config": dict(self.cfg),
             "checkpoints_written": list(self.checkpoints_written),
@@ -261,13 +261,20 @@ class OffPolicyPhase:
                 self.n_step.pending = state["n_step_pending"]
                 self._flush_n_step()
         if state.get("env_rng") is not None:
-            self._env_rng().bit_generator.state = state["env_rng"]
+            saved = state["env_rng"] if isinstance(state["env_rng"], list) else [state["env_rng"]]
+            rngs = [env.np_random for env in gym_envs(self.train_env)]
+            if len(saved) != len(rngs):
+                raise CheckpointError(f"the checkpoint holds the random streams of {len(saved)} training envs; this "
+                                      f"run steps {len(rngs)} (train.num_envs must stay as it was)")
+            for rng, st in zip(rngs, saved, strict=True):
+                rng.bit_generator.state = st
         if self.scene_replay is not None and state.get("scene_replay") is not None:
             self.scene_replay.load_state_dict(state["scene_replay"])
         set_rng_state(state["rng"])
 
-    def _env_rng(self) -> np.random.Generator:
-        return gym_unwrapped(self.train_env).np_random
+    def _env_rng_state(self) -> dict | list[dict]:
+        states = [env.np_random.bit_generator.state for env in gym_envs(self.train_env)]
+        return states[0] if len(states) == 1 else states
 
     @property
     def exact_resume(self) -> bool:

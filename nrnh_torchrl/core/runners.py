@@ -13,7 +13,7 @@ from pathlib import Path
 
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.core.checkpoint import restore_or_raise
-from nrnh_torchrl.core.envs import make_env, reward_term_names
+from nrnh_torchrl.core.envs import UnbatchedView, make_env, reward_term_names
 from nrnh_torchrl.core.offpolicy import OffPolicyPhase
 from nrnh_torchrl.core.registry import Registry
 from nrnh_torchrl.core.run_logger import exp_name, make_logger
@@ -30,12 +30,12 @@ RUNNERS.register("tabular")(run_tabular)
 def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
     """Collector + replay + registry algorithm, evaluated deterministically on separate seeds."""
     env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
-    train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"])
+    train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"], num_envs=int(plain["train"].get("num_envs", 1)))
     eval_env = make_env(env_cfg, reward_cfg, seed + int(plain["eval"]["seed_offset"]), plain["obs_norm"],
                         frozen_norm=True)
     logger = None
     try:
-        parts = build_algorithm(plain["algo"], train_env)
+        parts = build_algorithm(plain["algo"], UnbatchedView(train_env))
         resume_step = None if resume is None else int(resume["state"]["progress"]["frames"])
         logger = make_logger(plain["logger"], run_dir, exp_name(plain), resume_step)
         phase = OffPolicyPhase(plain, run_dir, train_env, eval_env, parts, logger, reward_term_names(train_env),
