@@ -10,13 +10,15 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.core.pipeline import run as train_run
 from nrnh_torchrl.core.registry import Registry
-from nrnh_torchrl.evaluation.suite_run import evaluate_job
+from nrnh_torchrl.core.run_logger import hydra_run_dir
+from nrnh_torchrl.evaluation.suite_run import console_table, evaluate_job
 from nrnh_torchrl.nrnh.perception.job import perception_job
+from nrnh_torchrl.nrnh.robustness import is_car_agent, run_car_suite
 from nrnh_torchrl.nrnh.table6 import nrnh_table6_job
 from nrnh_torchrl.nrnh.trifold import trifold_job
 from nrnh_torchrl.spherenav.curriculum import STATE_FILE as CURRICULUM_STATE_FILE
@@ -56,5 +58,15 @@ def run_job(cfg: DictConfig) -> object:
 
 
 def evaluate(cfg: DictConfig) -> dict:
-    """The body of ``evaluate.py``: a suite run, with the warm-up suite's fine-tuning supplied from here."""
+    """The body of ``evaluate.py``: a suite run, with the warm-up suite's fine-tuning supplied from here; a shipped
+    NRNH-AR car agent runs its suite on the car (CNN2 in the loop) instead."""
+    # a suite on the agent's own env (base: checkpoint); any other suite's envs are refused by evaluate_job, which
+    # names the observation the agent reads and the one they give
+    if is_car_agent(cfg.get("checkpoint")) and cfg.suite.get("base") == "checkpoint":
+        plain = OmegaConf.to_container(cfg, resolve=True)
+        out_dir = hydra_run_dir()
+        result = run_car_suite(plain, out_dir)
+        print(console_table(result), flush=True)
+        print(f"results: {out_dir}", flush=True)
+        return result
     return evaluate_job(cfg, fine_tune=run_warm_up_task)

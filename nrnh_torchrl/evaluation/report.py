@@ -71,13 +71,14 @@ def csv_rows(result: Mapping) -> list[dict]:
             for r in RATES:
                 flat[f"{r}_rate"] = m[f"{r}_rate"]
                 flat[f"{r}_lo"], flat[f"{r}_hi"] = m[f"{r}_ci"]
-            flat.update({k: m[k] for k in MEANS})
-            flat.update({f"failures_{k}": m["failures"][k] for k in FAILURE_KINDS})
+            flat.update({k: m.get(k) for k in MEANS})
+            failures = m.get("failures") or {}  # the car's episodes have no failure kinds
+            flat.update({f"failures_{k}": failures.get(k) for k in FAILURE_KINDS})
             thesis = row.get("thesis") or {}
             thesis = thesis.get(phase, {}) if phase else thesis
             flat.update({f"thesis_{k}": thesis.get(k) for k in THESIS_KEYS})
             flat["thesis_n"] = (row.get("thesis") or {}).get("n")
-            flat["wall_time_s"] = row["wall_time_s"]
+            flat["wall_time_s"] = row.get("wall_time_s")
             out.append(flat)
     return out
 
@@ -94,7 +95,8 @@ def write_csv(result: Mapping, path: Path) -> Path:
 # ------------------------------------------------------------------------------------------------ markdown
 def _ours(m: Mapping) -> list[str]:
     return [str(m["n"]), fmt(m["success_rate"]), ci_text(m["success_ci"]), fmt(m["collision_rate"]),
-            fmt(m["timeout_rate"]), fmt(m["mean_return"], 2), fmt(m["mean_length"], 1), fmt(m["mean_path_length"], 2)]
+            fmt(m["timeout_rate"]), fmt(m["mean_return"], 2), fmt(m["mean_length"], 1),
+            fmt(m.get("mean_path_length"), 2)]
 
 
 OURS_HEADER = ["n", "SR", "95% CI", "CR", "Timeout", "Avg return", "Avg length", "Path (m)"]
@@ -235,7 +237,8 @@ def markdown_report(result: Mapping) -> str:
     else:
         # zero_shot, unseen, trained_env, curriculum_stages: one row per configuration
         lines += [f"## Configurations, beside thesis {source}", "", *zero_shot_table(result), ""]
-    lines += ["## Failure kinds", "", *failure_table(result), ""]
+    if all("failures" in m for row in result["configurations"] for _, m in phases(row)):
+        lines += ["## Failure kinds", "", *failure_table(result), ""]
     return "\n".join(lines)
 
 
