@@ -47,6 +47,7 @@ nav:
       - UR3 goal reaching: results/ur3.md
   - Performance: performance.md
   - Deployment: deployment.md
+  - Robustness: robustness.md
   - Reliability: reliability.md
   - Sweeps on a cluster: cluster.md
   - Development: development.md
