@@ -28,6 +28,9 @@ not_in_nav: |
   /nrnh_table6_maze.md
   /ur3_table3.md
   /compute_efficiency_*.md
+  /performance_runs/*.md
+  /robustness/**/*.md
+  /generalisation/**/*.md
 
 validation:
   omitted_files: warn
