@@ -13,6 +13,9 @@ job: ur3_table3
 ur3_table3:
   methods: [q_learning, sarsa, dqn, deep_sarsa]
   seeds: [1, 2, 3]
+  # the target of each run, drawn inside the workspace from env.params.target_seed; [0] is the env's default target
+  # (the single-target table). Table 3 over 20 random targets: 'ur3_table3.target_seeds=[0,1,...,19]'
+  target_seeds: [0]
   # Table 3's "number of episodes"
   episodes:
     q_learning: 500

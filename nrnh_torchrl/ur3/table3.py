@@ -19,6 +19,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from nrnh_torchrl.core.checkpoint import CheckpointManager
 from nrnh_torchrl.core.errors import ConfigError
+from nrnh_torchrl.ur3.learning_curves import write_learning_curves
 from nrnh_torchrl.ur3.smoothing import path_report
 from nrnh_torchrl.ur3.solutions import best_solution, read_episodes
 from nrnh_torchrl.ur3.table3_report import plot_paths, write_tables
@@ -39,13 +40,17 @@ def algo_config(method: str) -> DictConfig:
         return compose(config_name="train", overrides=overrides).algo
 
 
-def run_config(cfg: DictConfig, method: str, seed: int, episodes: int, run_dir: Path) -> DictConfig:
-    """The job's config turned into one training run of ``method`` with ``seed`` and the episode log on."""
+def run_config(cfg: DictConfig, method: str, seed: int, episodes: int, run_dir: Path,
+               target_seed: int | None = None) -> DictConfig:
+    """The job's config turned into one training run of ``method`` with ``seed`` and the episode log on (and the
+    target drawn from ``target_seed`` when given)."""
     job = cfg.ur3_table3
     run = copy.deepcopy(cfg)
     OmegaConf.set_struct(run, False)
     run.job = "train"
     run.seed = int(seed)
+    if target_seed is not None:
+        run.env.params.target_seed = int(target_seed)
     algo = algo_config(method)
     OmegaConf.set_struct(algo, False)
     run.algo = OmegaConf.merge(algo, (job.get("algo_overrides") or {}).get(method) or {})
@@ -61,14 +66,21 @@ def _check(job: Mapping) -> None:
     methods, seeds, episodes = list(job["methods"]), list(job["seeds"]), dict(job["episodes"])
     if not methods or not seeds:
         raise ConfigError(f"ur3_table3.methods={methods!r} / seeds={seeds!r} are invalid; expected non-empty lists")
+    targets = job.get("target_seeds", [0])
+    if not targets or not all(isinstance(t, int) and not isinstance(t, bool) and t >= 0 for t in targets) \
+            or len(set(targets)) != len(targets):
+        raise ConfigError(f"ur3_table3.target_seeds={targets!r} is invalid; expected a non-empty list of distinct "
+                          "integers >= 0")
     missing = [m for m in methods if not isinstance(episodes.get(m), int) or episodes[m] < 1]
     if missing:
         raise ConfigError(f"ur3_table3.episodes needs an integer >= 1 for {', '.join(missing)}; got {episodes!r}")
 
 
-def seed_row(method: str, seed: int, summary: Mapping, run_dir: Path, job: Mapping) -> tuple[dict, dict | None]:
-    """One per-seed row of Table 3 and the raw/smoothed paths of its best solution (None if it has none)."""
-    row = {"method": method, "seed": seed, "episodes": int(summary["episodes"]), "frames": int(summary["frames"]),
+def seed_row(method: str, seed: int, summary: Mapping, run_dir: Path, job: Mapping,
+             target_seed: int = 0) -> tuple[dict, dict | None]:
+    """One per-run row of Table 3 and the raw/smoothed paths of its best solution (None if it has none)."""
+    row = {"method": method, "seed": seed, "target_seed": target_seed, "episodes": int(summary["episodes"]),
+           "frames": int(summary["frames"]),
            "train_wall_s": float(summary["wall_time_s"]), "eval_success_rate": summary["eval"]["success_rate"],
            "run_dir": str(run_dir)}
     sol = best_solution(read_episodes(run_dir / f"episodes_seed{seed}.jsonl"))
@@ -101,17 +113,22 @@ def ur3_table3_job(cfg: DictConfig) -> dict:
     out = Path(job.get("output_dir") or hydra_run_dir())
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    rows, best_paths = [], {}
+    rows, best_paths, logs = [], {}, {}
+    targets = list(job.get("target_seeds", [0]))
     for method in job["methods"]:
         for seed in job["seeds"]:
-            run_dir = out / "runs" / f"{method}_s{seed}"
-            summary = _finished_or_run(run, run_config(cfg, method, seed, job["episodes"][method], run_dir), run_dir)
-            row, paths = seed_row(method, int(seed), summary, run_dir, job)
-            rows.append(row)
-            log.info("ur3_table3 %s seed %s: delta %s %%, points %s", method, seed, row.get("delta_pct"),
-                     row.get("points"))
-            if paths is not None and (method not in best_paths or row["delta_pct"] < best_paths[method][0]):
-                best_paths[method] = (row["delta_pct"], paths)
+            for target in targets:
+                # target 0 (the env's default) keeps the folder name of a single-target table
+                run_dir = out / "runs" / (f"{method}_s{seed}" if target == 0 else f"{method}_s{seed}_t{target}")
+                cfg_run = run_config(cfg, method, seed, job["episodes"][method], run_dir, target)
+                summary = _finished_or_run(run, cfg_run, run_dir)
+                row, paths = seed_row(method, int(seed), summary, run_dir, job, int(target))
+                rows.append(row)
+                logs.setdefault(method, []).append(run_dir / f"episodes_seed{seed}.jsonl")
+                log.info("ur3_table3 %s seed %s target %s: delta %s %%, points %s", method, seed, target,
+                         row.get("delta_pct"), row.get("points"))
+                if paths is not None and (method not in best_paths or row["delta_pct"] < best_paths[method][0]):
+                    best_paths[method] = (row["delta_pct"], paths)
     wall = time.perf_counter() - t0
     ex = job["execution"]
     notes = [
@@ -127,6 +144,8 @@ def ur3_table3_job(cfg: DictConfig) -> dict:
     ]
     md, js = write_tables(out, rows, notes, {"wall_time_s": wall, "config": job})
     png = plot_paths(out / "paths_3d.png", {m: paths for m, (_, paths) in best_paths.items()})
+    curves = write_learning_curves(out, logs)
     print(md.read_text(), flush=True)
-    log.info("wrote %s, %s, %s", md, js, png)
-    return {"table_md": str(md), "table_json": str(js), "plot": str(png), "rows": rows, "wall_time_s": wall}
+    log.info("wrote %s, %s, %s, %s", md, js, png, ", ".join(map(str, curves)))
+    return {"table_md": str(md), "table_json": str(js), "plot": str(png), "curves": [str(c) for c in curves],
+            "rows": rows, "wall_time_s": wall}

@@ -8,6 +8,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
+from scipy import stats
 
 LABELS = {"q_learning": "Q-Learning", "sarsa": "SARSA", "dqn": "Deep Q-Network", "deep_sarsa": "Deep SARSA"}
 # Paper Table 3 (Gazebo + ROS, wall times in hours).
@@ -25,12 +26,16 @@ NUMERIC = ("episodes", "best_episode", "best_wall_s", "points", "delta_pct", "ti
 
 
 def spread(values: Sequence[float]) -> dict:
-    """Mean, sample standard deviation (0 for one value), min, max and n of the finite values."""
+    """Mean, sample standard deviation (0 for one value), min, max, n and the mean's 95 % t-interval."""
     vals = [float(v) for v in values if v is not None and math.isfinite(float(v))]
     if not vals:
         return {"mean": None, "std": None, "min": None, "max": None, "n": 0}
     std = float(np.std(vals, ddof=1)) if len(vals) > 1 else 0.0
-    return {"mean": float(np.mean(vals)), "std": std, "min": min(vals), "max": max(vals), "n": len(vals)}
+    mean = float(np.mean(vals))
+    # 95 % t-interval of the mean over the runs (None for one run)
+    half = float(stats.t.ppf(0.975, len(vals) - 1) * std / math.sqrt(len(vals))) if len(vals) > 1 else None
+    ci = None if half is None else [mean - half, mean + half]
+    return {"mean": mean, "std": std, "min": min(vals), "max": max(vals), "n": len(vals), "ci95": ci}
 
 
 def aggregate(rows: Sequence[Mapping]) -> dict[str, dict]:
@@ -40,7 +45,8 @@ def aggregate(rows: Sequence[Mapping]) -> dict[str, dict]:
         mine = [r for r in rows if r["method"] == method]
         deltas = [r["delta_pct"] for r in mine if r.get("delta_pct") is not None]
         out[method] = {key: spread([r.get(key) for r in mine]) for key in NUMERIC}
-        out[method]["seeds"] = len(mine)
+        out[method]["seeds"] = len(mine)  # runs: seeds × targets
+        out[method]["targets"] = len({r.get("target_seed", 0) for r in mine})
         out[method]["seeds_delta_le_5"] = sum(d <= 5.0 for d in deltas)
         out[method]["seeds_delta_le_3"] = sum(d <= 3.0 for d in deltas)
     return out
@@ -67,16 +73,22 @@ def markdown(agg: Mapping[str, Mapping], rows: Sequence[Mapping], notes: Sequenc
             lines.append(f"| {label} (paper) | {p['episodes']} | ({p['best_episode']}; {p['best_time']}) "
                          f"| {p['points']} | {p['delta_pct']:.2f} % | {p['time_default_s']:.2f} s "
                          f"| {p['time_bspline_s']:.2f} s |")
-    lines += ["", "Mean ± sample standard deviation over seeds. Seeds reaching δ ≤ 5 % / ≤ 3 %: "
+    lines += ["", "Mean ± sample standard deviation over runs (n = seeds × targets). Runs reaching δ ≤ 5 % / ≤ 3 %: "
               + ", ".join(f"{LABELS.get(m, m)} {a['seeds_delta_le_5']}/{a['seeds']} / {a['seeds_delta_le_3']}/"
                           f"{a['seeds']}" for m, a in agg.items()) + ".", ""]
-    lines += ["## Per seed", "", "| method | seed | episodes | best episode | time (s) | points | δ (%) "
-              "| default (s) | B-spline (s) | greedy eval success |", "|" + "---|" * 10]
+    cis = [f"{LABELS.get(m, m)} [{a['delta_pct']['ci95'][0]:.2f}, {a['delta_pct']['ci95'][1]:.2f}] % over "
+           f"{a['delta_pct']['n']} runs ({a['targets']} targets)" for m, a in agg.items()
+           if a["delta_pct"].get("ci95") is not None]
+    if cis:
+        lines += ["95 % t-interval of the mean accuracy error δ_d: " + "; ".join(cis) + ".", ""]
+    lines += ["## Per run", "", "| method | seed | target seed | episodes | best episode | time (s) | points | δ (%) "
+              "| default (s) | B-spline (s) | greedy eval success |", "|" + "---|" * 11]
     for r in rows:
         def f(key: str, fmt: str, row: Mapping = r) -> str:
             return "—" if row.get(key) is None else f"{row[key]:{fmt}}"
 
-        lines.append(f"| {r['method']} | {r['seed']} | {f('episodes', 'd')} | {f('best_episode', 'd')} "
+        lines.append(f"| {r['method']} | {r['seed']} | {r.get('target_seed', 0)} | {f('episodes', 'd')} "
+                     f"| {f('best_episode', 'd')} "
                      f"| {f('best_wall_s', '.1f')} | {f('points', 'd')} | {f('delta_pct', '.2f')} "
                      f"| {f('time_default_s', '.2f')} | {f('time_bspline_s', '.2f')} "
                      f"| {f('eval_success_rate', '.2f')} |")

@@ -60,3 +60,33 @@ def test_ur3_table3_job_run_again_into_its_folder_reuses_the_finished_runs(tmp_p
     assert summary.stat().st_mtime_ns == stamp  # not trained again
     assert json.loads((tmp_path / "table3.json").read_text())["rows"][0]["episodes"] == 8
     assert second["table_md"] == first["table_md"]
+
+
+def test_ur3_table3_over_random_targets_with_learning_curves(tmp_path):
+    """``ur3_table3.target_seeds``: one run per seed and target, the mean's interval over them, and Figs. 5-6."""
+    import csv
+
+    cfg = [
+        "+experiment=ur3_table3", "ur3_table3.seeds=[1]", "ur3_table3.methods=[q_learning,sarsa]",
+        "ur3_table3.episodes.q_learning=12", "ur3_table3.episodes.sarsa=12", "ur3_table3.target_seeds=[0,3,4]",
+        f"ur3_table3.output_dir={tmp_path}", "logger=none",
+    ]
+    out = run_job(compose_cfg(cfg))
+    table = json.loads((tmp_path / "table3.json").read_text())
+    rows = table["rows"]
+    assert [(r["method"], r["target_seed"]) for r in rows] == [
+        ("q_learning", 0), ("q_learning", 3), ("q_learning", 4), ("sarsa", 0), ("sarsa", 3), ("sarsa", 4)]
+    assert len({tuple(r["target"]) for r in rows if r["method"] == "q_learning"}) == 3  # three different targets
+    agg = table["aggregate"]["q_learning"]
+    assert agg["seeds"] == 3 and agg["targets"] == 3
+    lo, hi = agg["delta_pct"]["ci95"]
+    assert lo <= agg["delta_pct"]["mean"] <= hi
+    assert (tmp_path / "runs" / "q_learning_s1").is_dir() and (tmp_path / "runs" / "q_learning_s1_t3").is_dir()
+    assert "95 % t-interval of the mean accuracy error" in (tmp_path / "table3.md").read_text()
+    with open(tmp_path / "learning_curves.csv") as fh:
+        curve = [r for r in csv.DictReader(fh) if r["method"] == "sarsa"]
+    assert len(curve) == 12 and all(r["runs"] == "3" for r in curve)
+    assert float(curve[0]["error_lo"]) <= float(curve[0]["error_mean"]) <= float(curve[0]["error_hi"])
+    for fig in ("fig5_reward.png", "fig6_error.png"):
+        assert (tmp_path / fig).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert str(tmp_path / "fig6_error.png") in out["curves"]
