@@ -93,13 +93,15 @@ rows:
   n: 800
   command: python -m nrnh_torchrl.spherenav.algo_selection outputs/multirun/<date>/<time>
   section: docs/results/spherenav.md#algo-static
-- item: 'SphereNav Tables 16-18: zero-shot, warm-up and stress sweep over 3 seeds'
+- item: 'SphereNav Table 16: zero-shot mean SR over the 11 configurations (seed 1 of 3)'
   paper: 0.920
   paper_text: zero-shot mean SR 0.920
-  source: null
-  note: 'not measured: needs the curriculum stage-5 agents of 3 seeds'
+  source:
+    file: generalisation/zero_shot.json
+    format: json
+    key: summary.mean
   n: 200
-  command: python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents <3 stage-5 agents>
+  command: python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200
   section: docs/results/spherenav.md#generalisation
 - item: 'SphereNav Table 14: stage 1, `+experiment=stage1_best`, 4 seeds fresh'
   paper: 0.81

@@ -318,14 +318,42 @@ rows:
     command: "python train.py +experiment=curriculum_full seed=3"
     section: "#curriculum-full"
 
-  - item: "Tables 7 / 16, zero-shot transfer of the stage-5 agent: mean SR over the 11 configurations"
+  - item: "Tables 7 / 16, zero-shot transfer of the stage-5 agent: mean SR over the 11 configurations (seed 1 of 3)"
     paper: 0.920
     paper_text: "0.920 (n = 200 each)"
-    source: null
-    note: "not measured: needs the curriculum stage-5 agents of 3 seeds (see the section)"
+    source:
+      file: generalisation/zero_shot.json
+      format: json
+      key: "summary.mean"
     n: 200
-    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents <3 stage-5 agents>"
+    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200"
     section: "#generalisation"
+
+  - item: "Table 16, ZS-A1 (unseen 15 m arena), start region of the thesis's code (seed 1)"
+    paper: 0.52
+    paper_text: "0.520 (n = 200)"
+    source:
+      file: generalisation/zero_shot/curriculum_s1_stage5/results.csv
+      format: csv
+      row: {id: "ZS-A1"}
+      column: "success_rate"
+      interval: [success_lo, success_hi]
+      n_column: "n"
+    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200"
+    section: "#start-region"
+
+  - item: "Table 16, ZS-A1, start region of the thesis's text, x, y in [0.6, 1.5] m (seed 1)"
+    paper: 0.52
+    paper_text: "0.520 (n = 200)"
+    source:
+      file: generalisation/zs_a1_text_start/results.csv
+      format: csv
+      row: {id: "ZS-A1"}
+      column: "success_rate"
+      interval: [success_lo, success_hi]
+      n_column: "n"
+    command: "python evaluate.py suite=zero_shot checkpoint=zoo:curriculum_s1_stage5 'only=[ZS-A1]' episodes=200 'env_params={start_high: 1.5}'"
+    section: "#start-region"
 
   - item: "Table 17, warm-up fine-tuning (WU-D/S/H): SR after"
     paper_text: "0.975 / 0.950 / 0.865 (n = 100)"

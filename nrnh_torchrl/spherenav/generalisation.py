@@ -116,9 +116,29 @@ def aggregate(results: Sequence[Mapping]) -> dict:
     out = {"suite": results[0]["suite"], "kind": results[0]["kind"], "seeds": [_seed_of(r) for r in results],
            "checkpoints": [r["checkpoint"] for r in results], "episodes": results[0]["episodes"],
            "wall_time_s": max(float(r["wall_time_s"]) for r in results), "configurations": rows}
+    out["summary"] = _summary(rows, results[0]["kind"])
     if results[0]["suite"] == "stress_sweep":
         out["axes"] = _axes(settings, rows)
     return out
+
+
+def _summary(rows: Sequence[Mapping], kind: str) -> dict:
+    """The table in a few numbers: the mean over configurations of the seed-mean success rate (before and after
+    fine-tuning for warm-up), the thesis's mean where it gives every configuration, and the verdicts counted."""
+    def mean_of(values: Sequence[float | None]) -> float | None:
+        return None if not values or None in values else float(np.mean(values))
+
+    if kind == "warm_up":
+        return {phase: {"mean": mean_of([r[phase]["mean"] for r in rows]),
+                        "thesis_mean": mean_of([r["thesis"].get(phase, {}).get("success_rate") for r in rows]),
+                        "verdicts": _count([r[f"verdict_{phase}"] for r in rows])} for phase in ("before", "after")}
+    return {"mean": mean_of([r["mean"] for r in rows]),
+            "thesis_mean": mean_of([r["thesis"].get("success_rate") for r in rows]),
+            "verdicts": _count([r["verdict"] for r in rows])}
+
+
+def _count(verdicts: Sequence[str]) -> dict[str, int]:
+    return {v: sum(x == v for x in verdicts) for v in ("above", "level", "below")}
 
 
 def _axes(settings: Mapping, rows: Sequence[Mapping]) -> list[dict]:
