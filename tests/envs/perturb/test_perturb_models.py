@@ -160,3 +160,13 @@ def test_bad_options_name_the_value_and_what_is_allowed(options, message):
 def test_the_car_refuses_lidar_options():
     with pytest.raises(ValueError, match="do not apply to the CarSearch env"):
         parse_perturbations({"lidar_dropout": 0.1}, "CarSearch", CAR_OPTIONS)
+
+
+def test_every_option_is_documented_with_its_units():
+    from pathlib import Path
+
+    from envs.perturb.config import NAMES
+
+    page = (Path(__file__).resolve().parents[3] / "docs" / "robustness.md").read_text()
+    missing = [name for name in NAMES if f"| `{name}` |" not in page]
+    assert not missing, f"docs/robustness.md lacks {missing}"
