@@ -22,6 +22,7 @@ from pathlib import Path
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from envs.perturb.config import unperturbed
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.algorithms.base import AlgorithmParts
 from nrnh_torchrl.core.checkpoint import CheckpointManager, expand_replay_state
@@ -147,6 +148,10 @@ class Curriculum:
     def __init__(self, plain: dict, run_dir: Path, state: dict | None) -> None:
         self.plain, self.run_dir = plain, run_dir
         self.cur = plain["curriculum"]
+        perturb = (plain["env"].get("params") or {}).get("perturb")
+        if not unperturbed(perturb):  # ``+perturb=...``: every stage trains (and is gated) on the perturbed robot
+            for env in self.cur["stages"].values():
+                env["params"] = {**dict(env.get("params") or {}), "perturb": perturb}
         for stage in self.cur["order"]:
             if stage not in self.cur["stages"]:
                 raise ConfigError(

@@ -137,3 +137,22 @@ def test_car_command_delay_keeps_the_car_in_place_first():
 def test_bad_option_is_one_line_from_the_env():
     with pytest.raises(ValueError, match=r"perturb\.lidar_dropout=2 is invalid; allowed"):
         gym.make("SphereNav-v0", preset="stage1", perturb={"lidar_dropout": 2}, disable_env_checker=True)
+
+
+def test_the_randomisation_preset_reaches_every_curriculum_stage(tmp_path):
+    from omegaconf import OmegaConf
+
+    from nrnh_torchrl.spherenav.curriculum import Curriculum, stage_config
+    from nrnh_torchrl.spherenav.rehearsal import training_env_config
+    from tests.conftest import compose_cfg
+
+    cfg = compose_cfg(["+experiment=curriculum_full", "+perturb=domain_randomisation"])
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    cur = Curriculum(plain, tmp_path, None).cur
+    for stage in cur["order"]:
+        assert stage_config(plain, stage)["env"]["params"]["perturb"]["lidar_noise_m"] == 0.05  # the gate's env
+        trained = training_env_config(cur, stage)
+        members = trained["params"].get("members", [trained["params"]])
+        assert all(m["perturb"]["mass_rel"] == 0.3 for m in members)  # rehearsed stages too
+    plain = OmegaConf.to_container(compose_cfg(["+experiment=curriculum_full"]), resolve=True)
+    assert all("perturb" not in env["params"] for env in Curriculum(plain, tmp_path, None).cur["stages"].values())
