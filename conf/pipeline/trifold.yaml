@@ -43,9 +43,12 @@ pipeline:
       "2": [left]
       "3": [right]
       "4": [back]
-    # agreement: real and predicted actions pick the same macro action on the whole batch ("matching real and
-    # predicted actions", §2.3); quality = |Q_r - Q_p| <= tolerance
-    level: {rule: step, step: 0.1, top: 1.0, T: 10, agreement: action, tolerance: 0.05, stop: true}
+    # agreement: real and predicted actions pick the same macro action on at least action_fraction of the batch
+    # ("matching real and predicted actions", §2.3; 1.0 = every sample); quality = |Q_r - Q_p| <= tolerance.
+    # With every sample required, SSL does not reach its gate: the real action of collision case 1 is drawn at
+    # random between left and right (safe_actions), which no prediction matches every time (docs/results/nrnh-ar.md)
+    level: {rule: step, step: 0.1, top: 1.0, T: 10, agreement: action, action_fraction: 1.0, tolerance: 0.05,
+            stop: true}
     budget: {steps: 400, episodes: null}
   usl:
     loss: usl

@@ -25,12 +25,15 @@ RULES = ("step", "loss")
 AGREEMENT_TESTS = ("quality", "action")
 
 
-def agreement(diagnostics: Mapping[str, float], test: str, tolerance: float) -> bool:
-    """SSL's agreement of real and predicted quality (``quality``) or action (``action``) in one update."""
+def agreement(diagnostics: Mapping[str, float], test: str, tolerance: float, action_fraction: float = 1.0) -> bool:
+    """SSL's agreement of real and predicted quality (``quality``) or action (``action``: at least
+    ``action_fraction`` of the batch picks the same macro action, 1.0 = every sample) in one update."""
     if test == "quality":
         return float(diagnostics["quality_gap"]) <= tolerance
     if test == "action":
-        return float(diagnostics["action_agreement"]) >= 1.0
+        if not 0.0 < action_fraction <= 1.0:
+            raise ValueError(f"action_fraction={action_fraction!r} is invalid; allowed: a number in (0, 1]")
+        return float(diagnostics["action_agreement"]) >= action_fraction - 1e-9
     raise ValueError(f"agreement={test!r} is invalid; allowed: {', '.join(AGREEMENT_TESTS)}")
 
 
@@ -97,7 +100,7 @@ class LearningLevel:
 def level_for(settings: Mapping) -> LearningLevel:
     """A LearningLevel from a phase's ``level`` config block."""
     allowed = {"rule", "step", "cap", "top", "T"}
-    phase_keys = {"agreement", "tolerance", "stop"}  # read by the phase loop
+    phase_keys = {"agreement", "action_fraction", "tolerance", "stop"}  # read by the phase loop
     unknown = set(settings) - allowed - phase_keys
     if unknown:
         raise ValueError(f"level keys {sorted(unknown)} are not known; allowed: {sorted(allowed | phase_keys)}")

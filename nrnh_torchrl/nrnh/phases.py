@@ -154,7 +154,7 @@ def run_phase(name: str, spec: Mapping, env: EnvBase, parts: AlgorithmParts, lev
             result.last_losses = losses
             if level.rule == "step":
                 test, tolerance = lvl.get("agreement", "quality"), float(lvl.get("tolerance", 0.05))
-                level.update(agree=agreement(losses, test, tolerance))
+                level.update(agree=agreement(losses, test, tolerance, float(lvl.get("action_fraction", 1.0))))
             else:
                 level.update(critic_loss=_critic_loss(losses))
             if level.held and result.converged_at_step is None:

@@ -46,6 +46,11 @@ def test_agreement_tests_and_bad_settings():
     assert agreement({"quality_gap": 0.04}, "quality", 0.05)
     assert not agreement({"quality_gap": 0.06}, "quality", 0.05)
     assert agreement({"action_agreement": 1.0}, "action", 0.0)
+    # 31 of 32: not the whole batch, but enough for a 0.9 fraction
+    assert not agreement({"action_agreement": 31 / 32}, "action", 0.0)
+    assert agreement({"action_agreement": 31 / 32}, "action", 0.0, action_fraction=0.9)
+    with pytest.raises(ValueError, match="action_fraction=0 is invalid"):
+        agreement({"action_agreement": 1.0}, "action", 0.0, action_fraction=0)
     with pytest.raises(ValueError, match="agreement='q' is invalid"):
         agreement({}, "q", 0.05)
     with pytest.raises(ValueError, match="rule='x' is invalid"):
