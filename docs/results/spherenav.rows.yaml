@@ -363,10 +363,13 @@ rows:
     command: "python -m nrnh_torchrl.spherenav.generalisation warm_up --agents <3 stage-5 agents>"
     section: "#generalisation"
 
-  - item: "Tables 8 / 18, stress sweep: stable region per axis"
-    paper_text: "Table 18"
-    source: null
-    note: "not measured: needs the curriculum stage-5 agents of 3 seeds (see the section)"
-    n: 50
-    command: "python -m nrnh_torchrl.spherenav.generalisation stress_sweep --agents <3 stage-5 agents>"
-    section: "#generalisation"
+  - item: "Tables 8 / 18, stress sweep: mean SR over the 24 configurations (seed 1 of 3)"
+    paper: 0.903
+    paper_text: "0.903 (§4.7, n = 50 each)"
+    source:
+      file: generalisation/stress_sweep.json
+      format: json
+      key: "summary.mean"
+    n: 100
+    command: "python -m nrnh_torchrl.spherenav.generalisation stress_sweep --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=100"
+    section: "#stress-sweep"
