@@ -48,12 +48,15 @@ def phase_row(path: Path) -> dict:
 
 
 def collect(root: Path) -> list[dict]:
-    rows = []
+    """One row per SSL phase file; the setting is the run's overrides that not every run shares, without seed."""
+    runs = []
     for overrides in sorted(Path(root).rglob(".hydra/overrides.yaml")):
-        run = overrides.parent.parent
-        args = yaml.safe_load(overrides.read_text()) or []
+        runs.append((overrides.parent.parent, list(yaml.safe_load(overrides.read_text()) or [])))
+    shared = set.intersection(*(set(args) for _, args in runs)) if runs else set()
+    rows = []
+    for run, args in runs:
         seed = next((a.split("=", 1)[1] for a in args if a.startswith("seed=")), "?")
-        setting = " ".join(a for a in args if not a.startswith("seed=")) or "(defaults)"
+        setting = " ".join(a for a in args if not a.startswith("seed=") and a not in shared) or "(defaults)"
         for path in sorted((run / "phases").glob("*_ssl.pt")):
             rows.append({"setting": setting, "seed": seed, "run": run.name, **phase_row(path)})
     if not rows:
@@ -62,14 +65,14 @@ def collect(root: Path) -> list[dict]:
 
 
 def write(root: Path, out: Path) -> dict[str, Path]:
-    rows = collect(root)
+    rows = sorted(collect(root), key=lambda r: (r["setting"], str(r["seed"])))
     out.mkdir(parents=True, exist_ok=True)
     with open(out / "ssl_gate.csv", "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
     header = ["setting", "seed", "updates", "agreeing updates", "longest agreeing run", "highest A",
-              "gate reached at update", "phase ended by"]
+              "gate reached at step", "phase ended by"]
     body = [[r["setting"], r["seed"], r["updates"], fmt(r["agree_share"]), r["longest_streak"], fmt(r["max_level"], 1),
              "not reached" if r["converged_at_step"] is None else r["converged_at_step"], r["stopped_by"]]
             for r in rows]
