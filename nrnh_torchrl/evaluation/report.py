@@ -187,7 +187,7 @@ def warm_up_table(result: Mapping) -> list[str]:
 
 def warm_up_facts(result: Mapping) -> list[str]:
     header = ["Config", "Fine-tuned on", "Gradient steps", "Frames", "Replay start", "Fill frames", "Fine-tune (s)",
-              "Checkpoint"]
+              "Checkpoint (in the suite's folder)"]
     rows = [[r["id"], r["source"], r["fine_tune"]["gradient_steps"], r["fine_tune"]["frames"],
              r["fine_tune"]["replay_start"], r["fine_tune"]["fill_frames"], fmt(r["fine_tune"]["wall_time_s"], 0),
              r["fine_tune"]["checkpoint"]] for r in result["configurations"]]

@@ -94,7 +94,9 @@ def fine_tune(
             agent.env.close()
     facts = {"gradient_steps": phase.learner.updates - start_updates, "frames": phase.progress.frames,
              "episodes": phase.progress.episodes, "replay_start": settings["replay_start"], "fill_frames": filled,
-             "utd_ratio": cfg["train"]["utd_ratio"], "checkpoint": str(phase.ckpts.list()[-1]),
+             "utd_ratio": cfg["train"]["utd_ratio"],
+             # relative to the suite's output folder, so the results stay valid wherever it is moved
+             "checkpoint": str(phase.ckpts.list()[-1].relative_to(run_dir.parent.parent)),
              "wall_time_s": time.perf_counter() - t0}
     return phase, facts
 
