@@ -138,7 +138,8 @@ def test_warm_up_fine_tunes_and_reports_deltas(trained, tmp_path):
     assert row["delta_success_rate"] == pytest.approx(row["after"]["success_rate"] - row["before"]["success_rate"])
     # the weights moved
     old = torch.load(sorted((trained / "checkpoints").glob("ckpt_*.pt"))[-1], weights_only=False)["learner"]["loss"]
-    new = torch.load(ft["checkpoint"], weights_only=False)["learner"]["loss"]
+    # the fine-tuned checkpoint is recorded relative to the suite's folder
+    new = torch.load(tmp_path / "wu" / ft["checkpoint"], weights_only=False)["learner"]["loss"]
     actor = [k for k in old if "actor" in k and k.endswith("weight")][0]
     assert not torch.equal(old[actor], new[actor])
     # "before" is the zero-shot evaluation of ZS-D2, episode for episode
