@@ -13,7 +13,7 @@ from pathlib import Path
 
 from nrnh_torchrl.evaluation.failures import FAILURE_KINDS
 from nrnh_torchrl.evaluation.robustness import DEFAULT_FRACTIONS, robustness_summary
-from nrnh_torchrl.evaluation.stress_regions import axis_regions
+from nrnh_torchrl.evaluation.stress_regions import axis_regions, axis_series
 
 RATES = ("success", "collision", "timeout")
 MEANS = ("mean_return", "std_return", "mean_length", "mean_path_length")
@@ -139,10 +139,9 @@ def stress_summary_table(result: Mapping) -> list[str]:
               "Breakdown (thesis)"]
     rows = []
     for axis, spec in settings["axes"].items():
-        got = sorted((r["value"], r["success_rate"]) for r in result["configurations"] if r["axis"] == axis)
-        if not got:
+        values, srs = axis_series(result["configurations"], axis)
+        if not values:
             continue
-        values, srs = [v for v, _ in got], [s for _, s in got]
         reg = axis_regions(values, srs, settings["fixed"][spec["param"]], **regions_cfg)
         t = thesis_axes.get(axis, {})
         rows.append([spec.get("label", axis), f"{values[0]:g} – {values[-1]:g}", _values(reg["stable"]),

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 
+from nrnh_torchrl.evaluation.stress_regions import axis_series
+
 DEFAULT_FRACTIONS = (0.9, 0.5)
 
 
@@ -31,10 +33,9 @@ def robustness_summary(result: Mapping) -> list[dict]:
     fractions = tuple((settings.get("robustness") or {}).get("fractions", DEFAULT_FRACTIONS))
     out = []
     for axis, spec in settings["axes"].items():
-        got = sorted((r["value"], r["success_rate"]) for r in result["configurations"] if r["axis"] == axis)
-        if not got:
+        values, srs = axis_series(result["configurations"], axis)
+        if not values:
             continue
-        values, srs = [v for v, _ in got], [s for _, s in got]
         out.append({"axis": axis, "label": spec.get("label", axis), "unit": spec.get("unit", ""),
                     "strengths": values, "success": srs, "reference": srs[0],
                     "falls_below": {f: falls_below(values, srs, f) for f in fractions}})

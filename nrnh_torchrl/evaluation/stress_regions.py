@@ -8,7 +8,13 @@ when the training value itself breaks down; *breakdown* values have SR < ``break
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+
+
+def axis_series(rows: Sequence[Mapping], axis: str, key: str = "success_rate") -> tuple[list[float], list[float]]:
+    """The swept values of one axis, ascending, and each configuration's ``key`` (empty lists if none ran)."""
+    got = sorted((r["value"], r[key]) for r in rows if r["axis"] == axis)
+    return [v for v, _ in got], [s for _, s in got]
 
 
 def axis_regions(

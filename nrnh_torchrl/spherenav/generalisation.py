@@ -26,7 +26,7 @@ from nrnh_torchrl.evaluation.compose import evaluate_config
 from nrnh_torchrl.evaluation.metrics import wilson_interval
 from nrnh_torchrl.evaluation.report import ci_text, fmt, md_table
 from nrnh_torchrl.evaluation.stats import bootstrap_ci, iqm
-from nrnh_torchrl.evaluation.stress_regions import axis_regions
+from nrnh_torchrl.evaluation.stress_regions import axis_regions, axis_series
 from nrnh_torchrl.evaluation.suite_run import run_suites
 from nrnh_torchrl.spherenav.finetune import run_warm_up_task
 
@@ -145,10 +145,9 @@ def _axes(settings: Mapping, rows: Sequence[Mapping]) -> list[dict]:
     thesis_axes = (settings.get("thesis") or {}).get("axes") or {}
     out = []
     for axis, spec in settings["axes"].items():
-        got = sorted((r["value"], r["mean"]) for r in rows if r["axis"] == axis)
-        if not got:
+        values, srs = axis_series(rows, axis, "mean")
+        if not values:
             continue
-        values, srs = [v for v, _ in got], [s for _, s in got]
         reg = axis_regions(values, srs, settings["fixed"][spec["param"]], **(settings.get("regions") or {}))
         out.append({"axis": axis, "label": spec.get("label", axis), "values": values, "ours": reg,
                     "thesis": thesis_axes.get(axis, {})})
