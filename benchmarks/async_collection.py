@@ -1,14 +1,15 @@
-"""End-to-end training frames/s at UTD 1: collection in its own process versus the single-process loop.
+"""End-to-end training frames/s at UTD 1: each ``train.collector`` mode against the single-process loop.
 
 Runs the real off-policy phase (``nrnh_torchrl.core.runners.run_offpolicy``'s parts) on SphereNav stage 1 with
-``train.async_collection`` false and true, alternating, and prints the steady-state frames/s of each and their
-ratio (target ≥ 1.5×). Steady state = from the first collected batch to the last, so the spawn of the
-worker process (printed separately) and the random warm-up frames are not counted. One learner thread unless
-``--threads`` lists more: each count runs in both modes, and the ratios are taken against the one-thread
-single-process loop (what ``threads=auto`` runs).
+``train.collector=sync`` and each mode of ``--collectors`` (default ``async``: torchrl's ``AsyncCollector``, one
+worker process), alternating, and prints the steady-state frames/s of each and its ratio to ``sync``. Steady
+state = from the first collected batch to the last, so the spawn of the worker processes (printed separately) and
+the random warm-up frames are not counted. One learner thread unless ``--threads`` lists more: each count runs in
+sync and async mode, and the ratios are taken against the one-thread single-process loop (what ``threads=auto``
+runs).
 
     python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2] [--fast-losses] [--width 256]
-                                          [--threads 1 2]
+                                          [--threads 1 2] [--collectors async multi_sync multi_async]
 
 The smaller the networks (``--width``), the larger collection's share of a frame, and the more there is to overlap.
 ``--stock-norm`` adds a third contestant: the single-process loop with torchrl's own VecNormV2 in the training
@@ -29,6 +30,7 @@ import torch
 from hydra import compose, initialize_config_dir
 
 from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.core.collectors import PROCESS_MODES
 from nrnh_torchrl.core.envs import make_env, reward_term_names
 from nrnh_torchrl.core.offpolicy import OffPolicyPhase
 from nrnh_torchrl.core.run_logger import MetricLogger
@@ -36,27 +38,27 @@ from nrnh_torchrl.core.run_logger import MetricLogger
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
-def plain_config(algo: str, frames: int, warmup: int, async_collection: bool, fast_losses: bool = False,
+def plain_config(algo: str, frames: int, warmup: int, collector: str, fast_losses: bool = False,
                  width: int = 256) -> dict:
     from omegaconf import OmegaConf
 
     overrides = [f"algo={algo}", "env=spherenav_stage1", "reward=spherenav_curriculum", "logger=csv",
                  f"train.total_frames={frames}", "train.frames_per_batch=50", f"train.init_random_frames={warmup}",
                  "train.utd_ratio=1.0", f"train.checkpoint_every_frames={10 * frames}", "train.progress_bar=false",
-                 f"eval.every_frames={10 * frames}", "eval.episodes=1", f"++train.async_collection={async_collection}",
+                 f"eval.every_frames={10 * frames}", "eval.episodes=1", f"train.collector={collector}",
                  f"algo.fast_losses={fast_losses}", f"algo.hidden_sizes=[{width},{width}]"]
     with initialize_config_dir(version_base="1.3", config_dir=str(CONF)):
         cfg = compose(config_name="train", overrides=overrides)
     return OmegaConf.to_container(cfg, resolve=True)
 
 
-def run_once(algo: str, frames: int, warmup: int, async_collection: bool,
+def run_once(algo: str, frames: int, warmup: int, collector: str,
              fast_losses: bool = False, width: int = 256,
              lean_norm: bool = True) -> tuple[float, float, float]:
     """(steady-state frames/s after the warm-up, seconds until the first batch arrived, share of the steady state
     the main process spent in learner updates: the rest is collection in sync mode, waiting and hand-over in
-    async mode)."""
-    plain = plain_config(algo, frames, warmup, async_collection, fast_losses, width)
+    the process modes)."""
+    plain = plain_config(algo, frames, warmup, collector, fast_losses, width)
     env_cfg, reward_cfg, seed = plain["env"], plain.get("reward"), int(plain["seed"])
     train_env = make_env(env_cfg, reward_cfg, seed, plain["obs_norm"], lean_norm=lean_norm)
     eval_env = make_env(env_cfg, reward_cfg, seed + 1, plain["obs_norm"], frozen_norm=True)
@@ -128,43 +130,44 @@ def main() -> None:
     ap.add_argument("--width", type=int, default=256, help="hidden width of actor and critics (two layers)")
     ap.add_argument("--stock-norm", action="store_true", help="also the single-process loop with torchrl's VecNormV2")
     ap.add_argument("--threads", type=int, nargs="+", default=[1], help="learner (main-process) thread counts")
+    ap.add_argument("--collectors", nargs="+", default=["async"], choices=list(PROCESS_MODES),
+                    help="process collectors to race against sync")
     args = ap.parse_args()
     if any(t < 1 for t in args.threads):
         ap.error(f"--threads {args.threads}: every thread count must be an integer >= 1")
     print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
-    # (async collection, lean normaliser, learner threads) per contestant
-    modes = {"same process": (False, True, 1), "own process (async)": (True, True, 1)}
+    # (collector, lean normaliser, learner threads) per contestant
+    modes = {"sync": ("sync", True, 1)} | {mode: (mode, True, 1) for mode in args.collectors}
     for n in (t for t in args.threads if t != 1):
-        modes[f"same process, {n} threads"] = (False, True, n)
-        modes[f"own process (async), {n} threads"] = (True, True, n)
+        modes[f"sync, {n} threads"] = ("sync", True, n)
+        modes[f"async, {n} threads"] = ("async", True, n)
     if args.stock_norm:
-        modes["same process, torchrl VecNormV2"] = (False, False, 1)
+        modes["sync, torchrl VecNormV2"] = ("sync", False, 1)
     runs: dict[str, list[tuple[float, float, float]]] = {name: [] for name in modes}
     for _ in range(args.repeats):  # alternating, so drifting load hits all alike
-        for name, (async_mode, lean, threads) in modes.items():
+        for name, (collector, lean, threads) in modes.items():
             torch.set_num_threads(threads)
-            runs[name].append(run_once(args.algo, args.frames, args.warmup, async_mode, args.fast_losses, args.width,
+            runs[name].append(run_once(args.algo, args.frames, args.warmup, collector, args.fast_losses, args.width,
                                        lean))
     fps = {m: statistics.median(r[0] for r in v) for m, v in runs.items()}
     first = {m: statistics.median(r[1] for r in v) for m, v in runs.items()}
     learning = {m: statistics.median(r[2] for r in v) for m, v in runs.items()}
     losses = "fast losses" if args.fast_losses else "stock losses"
     print(f"\n{args.algo} ({losses}), {args.width} x {args.width}, UTD 1, 50 frames per batch, {args.frames} frames "
-          f"({args.warmup} random)\n")
-    print("| collection | frames/s after warm-up | s to first batch | main process in updates |")
-    print("|---|---|---|---|")
+          f"({args.warmup} random), repeats {args.repeats} (medians)\n")
+    print("| train.collector | frames/s after warm-up | / sync | s to first batch | main process in updates |")
+    print("|---|---|---|---|---|")
     for name in modes:
-        print(f"| {name} | {fps[name]:.1f} | {first[name]:.2f} | {learning[name]:.0%} |")
-    print(f"\nasync / sync frames/s: {fps['own process (async)'] / fps['same process']:.2f}")
-    print_ceilings(fps["same process"], learning["same process"], fps["own process (async)"],
-                   learning["own process (async)"])
+        ratio = fps[name] / fps["sync"]
+        print(f"| {name} | {fps[name]:.1f} | {ratio:.2f} | {first[name]:.2f} | {learning[name]:.0%} |")
+    if "async" in fps:
+        print()
+        print_ceilings(fps["sync"], learning["sync"], fps["async"], learning["async"])
     for n in (t for t in args.threads if t != 1):
-        print(f"async, {n} learner threads / sync, 1 thread: "
-              f"{fps[f'own process (async), {n} threads'] / fps['same process']:.2f}; "
-              f"sync, {n} threads / sync, 1 thread: {fps[f'same process, {n} threads'] / fps['same process']:.2f}")
+        print(f"async, {n} learner threads / sync, 1 thread: {fps[f'async, {n} threads'] / fps['sync']:.2f}; "
+              f"sync, {n} threads / sync, 1 thread: {fps[f'sync, {n} threads'] / fps['sync']:.2f}")
     if args.stock_norm:
-        print(f"LeanVecNorm / VecNormV2 frames/s, same process: "
-              f"{fps['same process'] / fps['same process, torchrl VecNormV2']:.2f}")
+        print(f"LeanVecNorm / VecNormV2 frames/s, sync: {fps['sync'] / fps['sync, torchrl VecNormV2']:.2f}")
     print(f"load average (1, 5, 15 min) at end: {os.getloadavg()}")
 
 

@@ -1,9 +1,9 @@
 """What async collection's policy lag costs in learning, on a toy task that SAC learns in about 2 500 frames.
 
-Async mode collects with weights up to one batch behind the learner. To tell the lag from anything else async
-mode changes, this runs the same config in the one-process loop with the collector's weights held ``k``
-batches behind on purpose (``--lags``), and with ``train.async_collection=true`` (``--async``), over seeds,
-and prints each run's final evaluation success (20 episodes). The one-process runs are deterministic.
+``train.collector=async`` collects with weights about one batch behind the learner. To tell the lag from anything
+else async mode changes, this runs the same config in the one-process loop with the collector's weights held ``k``
+batches behind on purpose (``--lags``), and with ``train.collector=async`` (``--async``), over seeds, and prints
+each run's final evaluation success (20 episodes). The one-process runs are deterministic.
 
     python benchmarks/policy_lag.py [--seeds 1 2 3 4 5] [--lags 0 1] [--async] [--frames 3000]
 
@@ -26,7 +26,7 @@ import torch
 from hydra import compose, initialize_config_dir
 from tensordict import TensorDict
 
-import nrnh_torchrl.core.offpolicy as offpolicy
+import nrnh_torchrl.core.collectors as collectors
 from nrnh_torchrl.core.pipeline import run
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -36,7 +36,7 @@ TOY = ["env=spherenav_final", "logger=csv", "train.progress_bar=false", "env.par
        "env.params.frame=goal", "algo=sac", "algo.fast_losses=true", "algo.hidden_sizes=[64,64]",
        "algo.buffer_size=10000", "algo.batch_size=64", "train.frames_per_batch=50", "train.init_random_frames=200",
        "eval.episodes=20", "eval.every_frames=1000", "train.checkpoint_every_frames=100000"]
-SyncCollector = offpolicy.Collector
+SyncCollector = collectors.Collector
 
 
 def lagged_collector(lag: int) -> type:
@@ -75,7 +75,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3, 4, 5])
     ap.add_argument("--lags", type=int, nargs="*", default=[0, 1], help="one-process runs, collector k batches behind")
-    ap.add_argument("--async", dest="async_mode", action="store_true", help="also train.async_collection=true")
+    ap.add_argument("--async", dest="async_mode", action="store_true", help="also train.collector=async")
     ap.add_argument("--frames", type=int, default=3000)
     args = ap.parse_args()
     modes = [(f"one process, lag {k}", k) for k in args.lags] + ([("async", None)] if args.async_mode else [])
@@ -84,11 +84,11 @@ def main() -> None:
     for name, lag in modes:
         finals = []
         for seed in args.seeds:
-            offpolicy.Collector = SyncCollector if lag in (None, 0) else lagged_collector(lag)
+            collectors.Collector = SyncCollector if lag in (None, 0) else lagged_collector(lag)
             summary = train([f"train.total_frames={args.frames}", f"seed={seed}",
-                             f"train.async_collection={lag is None}"])
+                             f"train.collector={'async' if lag is None else 'sync'}"])
             finals.append(summary["eval"]["success_rate"])
-        offpolicy.Collector = SyncCollector
+        collectors.Collector = SyncCollector
         print(f"| {name} | {' | '.join(f'{v:.2f}' for v in finals)} | {statistics.mean(finals):.2f} |", flush=True)
 
 

@@ -45,7 +45,12 @@ train:
   # configured rates at init_random_frames to lr_final_fraction x them at total_frames (nrnh_torchrl/core/lr_schedule.py)
   lr_schedule: constant
   lr_final_fraction: 0.1
-  # collect in a separate process (both cores: env stepping overlaps updates); the policy lags up to 2 batches
+  # which torchrl collector feeds the learner (nrnh_torchrl/core/collectors.py): sync (in this process, the only
+  # bit-reproducible mode), async (one worker process: env stepping overlaps updates), multi_sync / multi_async
+  # (collector_workers processes); the process modes share one set of observation statistics with this process
+  collector: sync
+  collector_workers: 2
+  # older spelling of collector=async
   async_collection: false
   # training envs only (not in the papers; prioritised level replay in its simplest form, envs/sim/scene_replay.py):
   # with probability prob a training episode replays the scene of an earlier failed one, each at most

@@ -11,7 +11,7 @@ ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("nrnh_torchrl", "envs")
 # the training loops: evaluation and studies read checkpoints and envs, and never import these
 TRAINING = ("nrnh_torchrl.core.offpolicy", "nrnh_torchrl.core.pipeline", "nrnh_torchrl.core.runners",
-            "nrnh_torchrl.core.async_collection", "nrnh_torchrl.nrnh.phases", "nrnh_torchrl.spherenav.curriculum",
+            "nrnh_torchrl.core.collectors", "nrnh_torchrl.nrnh.phases", "nrnh_torchrl.spherenav.curriculum",
             "nrnh_torchrl.spherenav.finetune")
 WORKS = ("nrnh_torchrl.nrnh", "nrnh_torchrl.spherenav", "nrnh_torchrl.ur3")
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from nrnh_torchrl.core.collectors import MULTI_MODES, collector_mode, collector_workers
 from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.core.run_logger import BACKENDS
 from nrnh_torchrl.core.scene_replay import scene_replay_settings
@@ -88,16 +89,57 @@ def _check_num_envs(cfg: Mapping) -> None:
         "algo.kind": cfg["algo"].get("kind", "offpolicy") != "offpolicy",
         "algo.n_step": cfg["algo"].get("n_step", 1) != 1,
         "algo.name": cfg["algo"].get("name") == "deep_sarsa",
-        "train.async_collection": bool(cfg["train"].get("async_collection", False)),
+        "train.collector": collector_mode(cfg["train"]) != "sync",
         "train.failed_scene_replay.prob": scene_replay_settings(cfg["train"]) is not None,
     }
     bad = [key for key, clash in clashes.items() if clash]
     if bad:
         key = bad[0]
-        value = _get(cfg, key)
+        value = collector_mode(cfg["train"]) if key == "train.collector" else _get(cfg, key)
         raise ConfigError(f"train.num_envs={n} cannot be combined with {key}={value!r} (it follows one env's "
                           f"stream of steps); allowed with num_envs > 1: off-policy sac / td3 / ddpg / dqn with "
-                          "algo.n_step=1, no async collection and no failed-scene replay")
+                          "algo.n_step=1, train.collector=sync and no failed-scene replay")
+
+
+def _check_collector(cfg: Mapping) -> None:
+    """``train.collector`` and ``train.collector_workers``; a process collector is refused with exact resume (its
+    workers' timing decides which weights collect which frame), and the multi modes with the options that follow
+    one env's stream of steps (their batches interleave several workers' streams)."""
+    tr = cfg["train"]
+    mode = collector_mode(tr)
+    collector_workers(tr, mode)
+    if mode == "sync":
+        return
+    if tr.get("exact_resume", False):
+        raise ConfigError(f"train.collector={mode} cannot be combined with train.exact_resume=true (the worker "
+                          "processes' timing makes a run non-reproducible); allowed with exact_resume: "
+                          "train.collector=sync")
+    if mode not in MULTI_MODES:
+        return
+    clashes = {
+        "algo.n_step": cfg["algo"].get("n_step", 1) != 1,
+        "algo.name": cfg["algo"].get("name") == "deep_sarsa",
+    }
+    bad = [key for key, clash in clashes.items() if clash]
+    if bad:
+        raise ConfigError(f"train.collector={mode} cannot be combined with {bad[0]}={_get(cfg, bad[0])!r} (its "
+                          "batches interleave several workers' steps); allowed: train.collector=sync or async")
+
+
+def _check_device(device: Any) -> None:
+    """``device``: the learner runs on the CPU. ``cuda`` is refused in one line that says whether torch sees a GPU
+    at all, rather than training on the CPU while the config says otherwise."""
+    if device == "cpu":
+        return
+    if isinstance(device, str) and device.split(":")[0] in ("cuda", "auto"):
+        import torch
+
+        if not torch.cuda.is_available():
+            raise ConfigError(f"device={device!r}: torch sees no CUDA GPU on this machine "
+                              "(torch.cuda.is_available() is false); run on the CPU with device=cpu")
+        raise ConfigError(f"device={device!r} is not supported: networks, losses and replay run on the CPU; "
+                          "allowed: device=cpu")
+    raise ConfigError(f"device={device!r} is invalid; allowed: cpu")
 
 
 def check_config(cfg: Mapping) -> None:
@@ -108,11 +150,8 @@ def check_config(cfg: Mapping) -> None:
         value = _get(cfg, key)
         if not ok(value):
             raise ConfigError(f"{key}={value!r} is invalid; expected {allowed}")
+    _check_collector(cfg)
     _check_num_envs(cfg)
-    # optional key: ``++train.exact_resume=true`` until conf/train.yaml lists it
-    if cfg["train"].get("async_collection", False) and cfg["train"].get("exact_resume", False):
-        raise ConfigError("train.async_collection=true cannot be combined with train.exact_resume=true "
-                          "(the collection process's timing makes a run non-reproducible)")
     schedule = cfg["train"].get("lr_schedule", "constant")
     if schedule != "constant" and cfg["algo"].get("kind", "offpolicy") != "offpolicy":
         raise ConfigError(f"train.lr_schedule={schedule!r} applies to off-policy training (algo.kind=offpolicy); "
@@ -141,9 +180,7 @@ def check_config(cfg: Mapping) -> None:
                           f"{cfg['algo']['batch_size']}; expected buffer_size >= batch_size (a batch is drawn from it)")
     if not 0.0 <= cfg["algo"].get("gamma", 0.0) <= 1.0:
         raise ConfigError(f"algo.gamma={cfg['algo']['gamma']!r} is invalid; expected a number in [0, 1]")
-    if cfg.get("device", "cpu") != "cpu":
-        # nothing reads ``device`` yet: refusing beats silently training on the CPU anyway
-        raise ConfigError(f"device={cfg['device']!r} is invalid; allowed: cpu (training runs on the CPU)")
+    _check_device(cfg.get("device", "cpu"))
     if cfg["threads"] != "auto" and not (isinstance(cfg["threads"], int) and cfg["threads"] >= 1):
         raise ConfigError(f"threads={cfg['threads']!r} is invalid; expected 'auto' or an integer >= 1")
     if cfg["logger"]["backend"] not in BACKENDS:

@@ -22,21 +22,19 @@ from pathlib import Path
 
 import torch
 from tensordict import TensorDict, TensorDictBase
-from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers import RandomSampler
 from torchrl.envs import EnvBase
-from torchrl.envs.utils import ExplorationType
 from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.core.async_collection import async_batches
 from nrnh_torchrl.core.checkpoint import (
     CheckpointManager,
     check_disk_room,
     compact_replay_state,
     expand_replay_state,
 )
+from nrnh_torchrl.core.collectors import collector_mode, collector_workers, make_collector
 from nrnh_torchrl.core.envs import OBS_KEY, RAW_OBS_KEY, copy_obs_stats, gym_envs, obs_normalizer, raw_replay
 from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner
@@ -189,8 +187,8 @@ class OffPolicyPhase:
         # called after each periodic evaluation with (eval history, frames); True ends training early
         self.stop_fn = stop_fn
         self.log_prefix = log_prefix
-        # picklable builder of another training env like ``train_env``: train.async_collection runs it in a
-        # collection process (nrnh_torchrl/core/async_collection.py)
+        # picklable builder of another training env like ``train_env``: the process collectors
+        # (train.collector=async, multi_sync, multi_async; nrnh_torchrl/core/collectors.py) build their envs with it
         # train.failed_scene_replay: the training env (and the collection process's) replays failed scenes
         replay_settings = scene_replay_settings(cfg["train"])
         self.scene_replay = enable_scene_replay(train_env, replay_settings)
@@ -312,9 +310,9 @@ class OffPolicyPhase:
         self.logger.log({self.log_prefix + k: v for k, v in metrics.items()}, step=self.progress.frames)
 
     def _replay_counts(self) -> dict[str, float]:
-        """Scenes replayed so far and queued now (in-process collection only: in async mode the collection
-        process's env replays, and its queue is not seen here)."""
-        if self.scene_replay is None or self.cfg["train"].get("async_collection", False):
+        """Scenes replayed so far and queued now (in-process collection only: with a process collector the
+        workers' envs replay, and their queues are not seen here)."""
+        if self.scene_replay is None or collector_mode(self.cfg["train"]) != "sync":
             return {}
         return {"train/replayed_scenes": float(self.scene_replay.replayed),
                 "train/queued_scenes": float(len(self.scene_replay))}
@@ -400,23 +398,20 @@ class OffPolicyPhase:
         if remaining <= 0 or p.stopped_early:
             return False
         init_random = max(0, int(tr["init_random_frames"]) - p.frames)
-        collector = None
-        if tr.get("async_collection", False):
-            if self.env_factory is None:
-                raise ConfigError("train.async_collection=true needs a training env factory; this phase "
-                                  "(curriculum stage or warm-up) builds its env itself: set it to false")
-            batches = async_batches(self.env_factory, self.train_env, self.parts.explore_policy, remaining, fpb,
-                                    init_random)
-        else:
-            collector = Collector(
-                self.train_env,
-                self.parts.explore_policy,
-                frames_per_batch=fpb,
-                total_frames=int(math.ceil(remaining / fpb) * fpb),
-                init_random_frames=init_random,
-                exploration_type=ExplorationType.RANDOM,
-            )
-            batches = iter(collector)
+        mode = collector_mode(tr)
+        collector = make_collector(
+            mode,
+            train_env=self.train_env,
+            env_factory=self.env_factory,
+            policy=self.parts.explore_policy,
+            frames_per_batch=fpb,
+            total_frames=remaining,
+            init_random_frames=init_random,
+            workers=collector_workers(tr, mode),
+            # a resumed run's workers draw fresh episodes, not those the run began with
+            seed=int(self.cfg["seed"]) + p.frames,
+        )
+        batches = iter(collector)
         every_eval, every_ckpt = int(ev["every_frames"]), int(tr["checkpoint_every_frames"])
         every_log = int(self.cfg["logger"].get("log_every_frames", 1000))
         next_eval = (p.frames // every_eval + 1) * every_eval
@@ -444,6 +439,8 @@ class OffPolicyPhase:
                         last_losses = reported or last_losses
                 if self.parts.on_batch is not None:
                     self.parts.on_batch(p.frames)
+                if mode != "sync":  # the workers collect the next batches with the weights just learnt
+                    collector.update_policy_weights_()
                 if p.frames >= next_log:
                     next_log += every_log
                     fps = (p.frames - f0) / max(1e-9, time.perf_counter() - t0)
@@ -473,9 +470,9 @@ class OffPolicyPhase:
                     break
         finally:
             bar.close()
-            if collector is not None:
+            if mode == "sync":
                 collector.shutdown(close_env=not restart)  # the next segment steps the same env
             else:
-                batches.close()  # stops and joins the collection process
+                collector.shutdown()  # stops and joins the worker processes and their envs
         self._flush_n_step()  # this stream of frames has ended
         return restart

@@ -39,7 +39,12 @@ CONFIG_CASES = [
     ("layer_norm_not_bool", QUIET + ["++algo.critic_layer_norm=yes"],
      "algo.critic_layer_norm='yes' is invalid; allowed: true, false"),
     ("string_utd", QUIET + ["train.utd_ratio=fast"], "train.utd_ratio='fast' is invalid; expected a number > 0.0"),
-    ("gpu_device", QUIET + ["device=cuda"], "device='cuda' is invalid; allowed: cpu"),
+    ("gpu_device", QUIET + ["device=cuda"], "device='cuda'"),
+    ("unknown_device", QUIET + ["device=tpu"], "device='tpu' is invalid; allowed: cpu"),
+    ("unknown_collector", QUIET + ["train.collector=ray"],
+     "train.collector='ray' is not known; allowed: sync, async, multi_sync, multi_async"),
+    ("collector_workers_zero", QUIET + ["train.collector=multi_async", "train.collector_workers=0"],
+     "train.collector_workers=0 is invalid; expected an integer >= 1"),
     ("exact_resume_not_bool", QUIET + ["++train.exact_resume=maybe"], "train.exact_resume='maybe' is invalid"),
     ("exact_resume_without_replay", QUIET + ["++train.exact_resume=true"],
      "train.exact_resume=true needs train.save_replay_buffer=true"),
@@ -293,3 +298,10 @@ def test_resume_without_a_run_dir_logs_into_the_run_folder_and_makes_no_second_o
     refused = run_train_subprocess([f"resume={early}"], cwd=tmp_path)
     assert refused.returncode == 2 and "no loadable checkpoint" in refused.stderr
     assert (early / "train.log").read_text().startswith("the first minutes of a run")
+
+
+@pytest.mark.skipif(torch.cuda.is_available(), reason="the message for a machine without a visible GPU")
+def test_cuda_without_a_gpu_says_so_and_how_to_run_on_the_cpu(tmp_path):
+    with pytest.raises(ConfigError, match=r"device='cuda': torch sees no CUDA GPU on this machine \(torch.cuda."
+                                          r"is_available\(\) is false\); run on the CPU with device=cpu"):
+        run(compose_cfg(QUIET + ["device=cuda"]), run_dir=tmp_path)

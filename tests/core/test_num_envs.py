@@ -57,7 +57,7 @@ def test_two_envs_resume_exactly(tmp_path):
     (["train.num_envs=3", "train.frames_per_batch=50"], "train.frames_per_batch=50 is not a multiple of "
                                                         "train.num_envs=3"),
     (["train.num_envs=2", "algo.n_step=3"], "train.num_envs=2 cannot be combined with algo.n_step=3"),
-    (["train.num_envs=2", "train.async_collection=true"], "cannot be combined with train.async_collection=True"),
+    (["train.num_envs=2", "train.async_collection=true"], "cannot be combined with train.collector='async'"),
 ])
 def test_bad_num_envs_is_one_line(overrides, message):
     from omegaconf import OmegaConf

@@ -99,10 +99,11 @@ def test_dqn_trains_on_the_car_env_and_sac_is_refused(tiny, tmp_path):
 
 
 @pytest.mark.timeout(240)
-def test_async_collection_trains_a_tiny_run(tiny, tmp_path):
-    """train.async_collection: batches come from a collection process; same frame and update counts."""
-    cfg = compose_cfg(tiny + ["algo=td3", "env=spherenav_stage1", "reward=spherenav_curriculum",
-                              "train.async_collection=true"])
+@pytest.mark.parametrize("collector", ["train.collector=multi_async", "train.async_collection=true"])
+def test_process_collectors_train_a_tiny_run(collector, tiny, tmp_path):
+    """A process collector (and the older spelling of train.collector=async): batches come from worker processes;
+    same frame and update counts as in-process collection."""
+    cfg = compose_cfg(tiny + ["algo=td3", "env=spherenav_stage1", "reward=spherenav_curriculum", collector])
     summary = run(cfg, run_dir=tmp_path)
     assert summary["frames"] == 300 and summary["updates"] == 250
     assert summary["eval"]["n"] == 2

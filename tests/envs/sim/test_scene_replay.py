@@ -95,7 +95,8 @@ def test_an_env_without_it_never_replays():
 
 
 def test_the_collection_process_env_replays_too():
-    """train.async_collection builds its env in another process from a pickled factory: it must replay as well."""
+    """A process collector (train.collector=async) builds its env in another process from a pickled factory: it
+    must replay as well."""
     import pickle
     from functools import partial
 
