@@ -9,7 +9,12 @@ sync and async mode, and the ratios are taken against the one-thread single-proc
 runs).
 
     python benchmarks/async_collection.py [--algo sac] [--frames 1500] [--repeats 2] [--fast-losses] [--width 256]
-                                          [--threads 1 2] [--collectors async multi_sync multi_async]
+                                          [--threads 1 2] [--collectors async multi_sync multi_async] [--sb3]
+
+``--sb3`` (``pip install -e .[bench]``; SAC only) adds two outside contestants on the same gymnasium env, reward,
+sizes and warm-up, timed the same way (from the first frame after the warm-up to the last): Stable-Baselines3's
+SAC on the bare env, and the published thesis code's setup, SB3's SAC behind ``VecNormalize`` (observations only)
+on the env with the published code's switches on (``legacy_ground_contact_collision``, ``legacy_lidar_fraction``).
 
 The smaller the networks (``--width``), the larger collection's share of a frame, and the more there is to overlap.
 ``--stock-norm`` adds a third contestant: the single-process loop with torchrl's own VecNormV2 in the training
@@ -19,6 +24,7 @@ env instead of LeanVecNorm (``nrnh_torchrl/core/running_norm.py``), which shows 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import tempfile
@@ -97,6 +103,43 @@ def run_once(algo: str, frames: int, warmup: int, collector: str,
     return (f_last - f_start) / (t_last - t_start), stamps[0][0] - t0, learning / (t_last - t_start)
 
 
+def run_sb3(frames: int, warmup: int, width: int, published_setup: bool) -> tuple[float, float, float]:
+    """(steady-state frames/s after the warm-up, seconds to the first step, nan) of SB3's SAC on the run's env."""
+    import gymnasium as gym
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from nrnh_torchrl.core.envs import gym_kwargs
+
+    plain = plain_config("sac", frames, warmup, "sync", True, width)
+    kwargs = gym_kwargs(plain["env"], plain.get("reward"))
+    if published_setup:
+        kwargs |= {"legacy_ground_contact_collision": True, "legacy_lidar_fraction": True}
+    algo = plain["algo"]
+    venv = DummyVecEnv([lambda: gym.make(plain["env"]["id"], disable_env_checker=True, **kwargs)])
+    if published_setup:
+        venv = VecNormalize(venv, norm_obs=True, norm_reward=False)
+    stamps: list[tuple[float, int]] = []
+
+    class Stamp(BaseCallback):
+        def _on_step(self) -> bool:
+            if self.num_timesteps % 50 == 0:
+                stamps.append((time.perf_counter(), self.num_timesteps))
+            return True
+
+    model = sb3.SAC("MlpPolicy", venv, learning_rate=float(algo["actor_lr"]), buffer_size=int(algo["buffer_size"]),
+                    learning_starts=warmup, batch_size=int(algo["batch_size"]), tau=float(algo["tau"]),
+                    gamma=float(algo["gamma"]), train_freq=1, gradient_steps=1, seed=int(plain["seed"]),
+                    policy_kwargs={"net_arch": [width, width]}, device="cpu", verbose=0)
+    t0 = time.perf_counter()
+    model.learn(frames, callback=Stamp())
+    venv.close()
+    start = next(i for i, (_, f) in enumerate(stamps) if f >= warmup)
+    (t_start, f_start), (t_last, f_last) = stamps[start], stamps[-1]
+    return (f_last - f_start) / (t_last - t_start), stamps[0][0] - t0, float("nan")
+
+
 def ceilings(sync_fps: float, sync_share: float, async_fps: float, async_share: float) -> dict[str, float]:
     """What two processes could reach at most, from the measured shares of a frame spent in updates.
 
@@ -132,7 +175,10 @@ def main() -> None:
     ap.add_argument("--threads", type=int, nargs="+", default=[1], help="learner (main-process) thread counts")
     ap.add_argument("--collectors", nargs="+", default=["async"], choices=list(PROCESS_MODES),
                     help="process collectors to race against sync")
+    ap.add_argument("--sb3", action="store_true", help="also SB3's SAC, bare and in the published code's setup")
     args = ap.parse_args()
+    if args.sb3 and args.algo != "sac":
+        ap.error(f"--sb3 races SB3's SAC; --algo {args.algo} is not sac")
     if any(t < 1 for t in args.threads):
         ap.error(f"--threads {args.threads}: every thread count must be an integer >= 1")
     print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
@@ -143,15 +189,21 @@ def main() -> None:
         modes[f"async, {n} threads"] = ("async", True, n)
     if args.stock_norm:
         modes["sync, torchrl VecNormV2"] = ("sync", False, 1)
+    if args.sb3:
+        modes["SB3 SAC"] = ("sb3", True, 1)
+        modes["SB3 SAC, published code's setup"] = ("sb3_published", True, 1)
     runs: dict[str, list[tuple[float, float, float]]] = {name: [] for name in modes}
     for _ in range(args.repeats):  # alternating, so drifting load hits all alike
         for name, (collector, lean, threads) in modes.items():
             torch.set_num_threads(threads)
+            if collector.startswith("sb3"):
+                runs[name].append(run_sb3(args.frames, args.warmup, args.width, collector == "sb3_published"))
+                continue
             runs[name].append(run_once(args.algo, args.frames, args.warmup, collector, args.fast_losses, args.width,
                                        lean))
     fps = {m: statistics.median(r[0] for r in v) for m, v in runs.items()}
     first = {m: statistics.median(r[1] for r in v) for m, v in runs.items()}
-    learning = {m: statistics.median(r[2] for r in v) for m, v in runs.items()}
+    learning = {m: statistics.median(r[2] for r in v) for m, v in runs.items()}  # nan for SB3 (not measured)
     losses = "fast losses" if args.fast_losses else "stock losses"
     print(f"\n{args.algo} ({losses}), {args.width} x {args.width}, UTD 1, 50 frames per batch, {args.frames} frames "
           f"({args.warmup} random), repeats {args.repeats} (medians)\n")
@@ -159,7 +211,8 @@ def main() -> None:
     print("|---|---|---|---|---|")
     for name in modes:
         ratio = fps[name] / fps["sync"]
-        print(f"| {name} | {fps[name]:.1f} | {ratio:.2f} | {first[name]:.2f} | {learning[name]:.0%} |")
+        share = "—" if math.isnan(learning[name]) else f"{learning[name]:.0%}"
+        print(f"| {name} | {fps[name]:.1f} | {ratio:.2f} | {first[name]:.2f} | {share} |")
     if "async" in fps:
         print()
         print_ceilings(fps["sync"], learning["sync"], fps["async"], learning["async"])
