@@ -42,6 +42,7 @@ from nrnh_torchrl.core.offpolicy import OffPolicyPhase
 from nrnh_torchrl.core.run_logger import MetricLogger
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
+SB3, SB3_PUBLISHED = "SB3 SAC", "SB3 SAC, published code's setup"
 
 
 def plain_config(algo: str, frames: int, warmup: int, collector: str, fast_losses: bool = False,
@@ -190,8 +191,8 @@ def main() -> None:
     if args.stock_norm:
         modes["sync, torchrl VecNormV2"] = ("sync", False, 1)
     if args.sb3:
-        modes["SB3 SAC"] = ("sb3", True, 1)
-        modes["SB3 SAC, published code's setup"] = ("sb3_published", True, 1)
+        modes[SB3] = ("sb3", True, 1)
+        modes[SB3_PUBLISHED] = ("sb3_published", True, 1)
     runs: dict[str, list[tuple[float, float, float]]] = {name: [] for name in modes}
     for _ in range(args.repeats):  # alternating, so drifting load hits all alike
         for name, (collector, lean, threads) in modes.items():
@@ -221,6 +222,10 @@ def main() -> None:
               f"sync, {n} threads / sync, 1 thread: {fps[f'sync, {n} threads'] / fps['sync']:.2f}")
     if args.stock_norm:
         print(f"LeanVecNorm / VecNormV2 frames/s, sync: {fps['sync'] / fps['sync, torchrl VecNormV2']:.2f}")
+    if args.sb3:
+        for ours in ("sync", *args.collectors):
+            bare, published = fps[ours] / fps[SB3], fps[ours] / fps[SB3_PUBLISHED]
+            print(f"{ours} / SB3 SAC: {bare:.2f}; {ours} / the published code's setup: {published:.2f}")
     print(f"load average (1, 5, 15 min) at end: {os.getloadavg()}")
 
 
