@@ -21,6 +21,7 @@ import numpy as np  # noqa: E402
 
 from nrnh_torchrl.evaluation.metrics import wilson_interval  # noqa: E402
 
+TITLE = "NRNH-AR Table 6 (ours beside the paper's)"
 FIG11 = ("DQN", "DDPG", "TD3", "SAC", "NRNH-AR")
 FIG12 = ("DDPG-m", "TD3-m", "SAC-m", "NRNH-AR")
 
@@ -124,7 +125,7 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
     t4 = _table4(table.get("NRNH-AR", []))
     loaded_runs = [r for methods in by_group.values() for results in methods.values() for r in results]
     run_wall = sum(s["wall_time_s"] for s, _ in loaded_runs)
-    lines = ["# NRNH-AR Table 6 (ours beside the paper's)", "",
+    lines = [f"# {job.get('title') or TITLE}", "",
              f"{len(job['seeds'])} seeds, {job['drl_episodes']} DRL episodes of at most 30 steps each; "
              f"CNN2 in the loop: {cnn2_dir if cnn2_dir else 'no (ground-truth collision case)'}; "
              f"this invocation {wall:.0f} s (runs with a summary.json from before are not re-run); the "
@@ -138,14 +139,16 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
         paper_s = "-" if r["paper_pct"] is None else f"{r['paper_pct']:.2f} %"
         lines.append(f"| {name} | {paper_s} | {_pct(r['train_k'], r['train_n'])} | {_pct(r['eval_k'], r['eval_n'])} "
                      f"| {reach} | {r['mean_eval_return']:.2f} | {r['mean_wall_s']:.0f} |")
-    if t4:
-        lines += ["", "## Table 4 (NRNH-AR, mean over seeds)", "",
+    t4_by_method = {m: _table4(table[m]) for m in job.get("table4_methods") or ["NRNH-AR"] if table.get(m)}
+    for method, t4_rows in t4_by_method.items():
+        lines += ["", f"## Table 4 ({method}, mean over seeds)", "",
                   "| phase | experience buffer at convergence | converged runs | steps | CPU (cores busy) | "
                   "learning oscillation sigma(A) | reaction delay ms |", "|---|---|---|---|---|---|---|"]
-        for r in t4:
+        for r in t4_rows:
             d = "-" if r["reaction_delay_ms"] is None else f"{r['reaction_delay_ms']:.2f}"
             lines.append(f"| {r['phase']} | {r['buffer_at_convergence']:.0f} | {r['converged']}/{r['runs']} | "
                          f"{r['steps']:.0f} | {r['cpu_util']:.2f} | {r['oscillation']:.4f} | {d} |")
+    if t4_by_method:
         lines.append("")
         lines.append("Paper Table 4: SSL 50 / 10 % / 0.4127 / 0.1 s; USL 640 / 60 % / 0.0939 / 0.1 s; "
                      "DRL 850 / 90 % / 0.0034 / 0.1 s (buffer / GPU share / sigma(A) / reaction delay, Jetson Nano).")
@@ -160,9 +163,12 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
             w.writerow([r["method"], r.get("group", "table6"), r["paper_pct"], r["train_k"], r["train_n"],
                         r["train_success"], r["eval_k"], r["eval_n"], r["eval_success"],
                         " ".join(str(e) for e in r["episodes_to_reach"])])
-    (out / "table6.json").write_text(json.dumps({"rows": rows, "extra": extra, "table4": t4, "wall_time_s": wall,
+    (out / "table6.json").write_text(json.dumps({"rows": rows, "extra": extra, "table4": t4,
+                                                 "table4_by_method": t4_by_method, "wall_time_s": wall,
                                                  "runs_wall_time_s": run_wall,
                                                  "commands": list(commands.values())}, indent=1))
     _curves(out / "fig11.png", "DRL episode reward: baselines vs NRNH-AR (Fig. 11)", FIG11, table)
     _curves(out / "fig12.png", "DRL episode reward: '-m' variants vs NRNH-AR (Fig. 12)", FIG12, table)
+    if job.get("figure"):  # one more figure over every method run (e.g. the phase orders)
+        _curves(out / job["figure"]["file"], job["figure"]["title"], list(table), table)
     return {"table_md": str(md), "rows": rows, "extra": extra, "table4": t4, "wall_time_s": wall}
