@@ -197,3 +197,55 @@ rows:
     note: "figures only (docs/figures/nrnh_fig11.png, nrnh_fig12.png); rerun python train.py +experiment=nrnh_table6"
     command: "python train.py +experiment=nrnh_table6 nrnh_table6.models_dir=<perception run>/perception"
     section: "#table-4"
+
+  - item: "Phase order (not in the paper): SSL -> USL -> DRL, DRL training episodes that found the target (%)"
+    paper: 97.62
+    paper_text: "97.62 % (NRNH-AR, Table 6)"
+    source:
+      file: nrnh_phase_order/report.md
+      format: md_table
+      table: 0
+      row: {method: "NRNH-AR"}
+      column: "DRL episodes successful (paper's measure)"
+    n: 630
+    command: "python train.py +experiment=nrnh_phase_order nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#phase-order"
+
+  - item: "Phase order (not in the paper): SSL -> DRL, without USL (%)"
+    paper: null
+    paper_text: "not run in the paper"
+    source:
+      file: nrnh_phase_order/report.md
+      format: md_table
+      table: 0
+      row: {method: "SSL-DRL"}
+      column: "DRL episodes successful (paper's measure)"
+    n: 630
+    command: "python train.py +experiment=nrnh_phase_order nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#phase-order"
+
+  - item: "Phase order (not in the paper): USL -> DRL, without SSL (%)"
+    paper: null
+    paper_text: "not run in the paper"
+    source:
+      file: nrnh_phase_order/report.md
+      format: md_table
+      table: 0
+      row: {method: "USL-DRL"}
+      column: "DRL episodes successful (paper's measure)"
+    n: 630
+    command: "python train.py +experiment=nrnh_phase_order nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#phase-order"
+
+  - item: "Phase order (not in the paper): the tri-fold learner's DRL phase alone (%)"
+    paper: null
+    paper_text: "not run in the paper"
+    source:
+      file: nrnh_phase_order/report.md
+      format: md_table
+      table: 0
+      row: {method: "DRL"}
+      column: "DRL episodes successful (paper's measure)"
+    n: 630
+    command: "python train.py +experiment=nrnh_phase_order nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#phase-order"

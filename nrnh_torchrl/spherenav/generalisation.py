@@ -162,7 +162,8 @@ def markdown(agg: Mapping) -> str:
     """The table as markdown (one row per configuration; the stress sweep adds the per-axis regions)."""
     seeds = ", ".join(agg["seeds"])
     lines = [f"Suite `{agg['suite']}`, agents of seeds {seeds}, {agg['episodes']} episodes per configuration and "
-             f"seed; {agg['wall_time_s']:.0f} s. Verdict: our pooled 95 % interval against the thesis's.", ""]
+             f"seed; the longest agent's evaluation took {agg['wall_time_s']:.0f} s. Verdict: our pooled 95 % "
+             "interval against the thesis's.", ""]
     if agg["kind"] == "warm_up":
         header = ["Config", "Phase", "SR per seed [95% CI]", "IQM", "mean [seed bootstrap]", "pooled [Wilson]",
                   "thesis SR (n)", "verdict"]
