@@ -318,7 +318,7 @@ rows:
     command: "python train.py +experiment=curriculum_full seed=3"
     section: "#curriculum-full"
 
-  - item: "Tables 7 / 16, zero-shot transfer of the stage-5 agent: mean SR over the 11 configurations (seed 1 of 3)"
+  - item: "Tables 7 / 16, zero-shot transfer of the stage-5 agent: mean SR over the 11 configurations (seeds 1-2 of 3)"
     paper: 0.920
     paper_text: "0.920 (n = 200 each)"
     source:
@@ -326,7 +326,7 @@ rows:
       format: json
       key: "summary.mean"
     n: 200
-    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200"
+    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5 --out docs/generalisation episodes=200"
     section: "#generalisation"
 
   - item: "Table 16, ZS-A1 (unseen 15 m arena), start region of the thesis's code (seed 1)"
@@ -340,6 +340,19 @@ rows:
       interval: [success_lo, success_hi]
       n_column: "n"
     command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200"
+    section: "#start-region"
+
+  - item: "Table 16, ZS-A1 (unseen 15 m arena), start region of the thesis's code (seed 2)"
+    paper: 0.52
+    paper_text: "0.520 (n = 200)"
+    source:
+      file: generalisation/zero_shot/curriculum_s2_stage5/results.csv
+      format: csv
+      row: {id: "ZS-A1"}
+      column: "success_rate"
+      interval: [success_lo, success_hi]
+      n_column: "n"
+    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s2_stage5 --out docs/generalisation episodes=200"
     section: "#start-region"
 
   - item: "Table 16, ZS-A1, start region of the thesis's text, x, y in [0.6, 1.5] m (seed 1)"
@@ -366,7 +379,7 @@ rows:
     command: "python -m nrnh_torchrl.spherenav.generalisation warm_up --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200"
     section: "#warm-up"
 
-  - item: "Tables 8 / 18, stress sweep: mean SR over the 24 configurations (seed 1 of 3)"
+  - item: "Tables 8 / 18, stress sweep: mean SR over the 24 configurations (seeds 1-2 of 3)"
     paper: 0.903
     paper_text: "0.903 (§4.7, n = 50 each)"
     source:
@@ -374,5 +387,5 @@ rows:
       format: json
       key: "summary.mean"
     n: 100
-    command: "python -m nrnh_torchrl.spherenav.generalisation stress_sweep --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=100"
+    command: "python -m nrnh_torchrl.spherenav.generalisation stress_sweep --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5 --out docs/generalisation episodes=100"
     section: "#stress-sweep"
