@@ -368,7 +368,7 @@ rows:
     command: "python evaluate.py suite=zero_shot checkpoint=zoo:curriculum_s1_stage5 'only=[ZS-A1]' episodes=200 'env_params={start_high: 1.5}'"
     section: "#start-region"
 
-  - item: "Table 17, warm-up fine-tuning (WU-D/S/H): mean SR after, over the three configurations (seed 1 of 3)"
+  - item: "Table 17, warm-up fine-tuning (WU-D/S/H): mean SR after, over the three configurations (seeds 1-2 of 3)"
     paper: 0.930
     paper_text: "0.930 (0.975 / 0.950 / 0.865, n = 100)"
     source:
@@ -376,7 +376,7 @@ rows:
       format: json
       key: "summary.after.mean"
     n: 200
-    command: "python -m nrnh_torchrl.spherenav.generalisation warm_up --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200"
+    command: "python -m nrnh_torchrl.spherenav.generalisation warm_up --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5 --out docs/generalisation episodes=200"
     section: "#warm-up"
 
   - item: "Tables 8 / 18, stress sweep: mean SR over the 24 configurations (seeds 1-2 of 3)"
