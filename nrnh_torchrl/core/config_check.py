@@ -110,6 +110,15 @@ def _check_collector(cfg: Mapping) -> None:
     collector_workers(tr, mode)
     if mode == "sync":
         return
+    job = cfg.get("job", "auto")
+    if job == "auto":
+        job = "trifold" if cfg["env"].get("family") == "car" else "train"
+    if job != "train" or cfg["algo"].get("kind", "offpolicy") != "offpolicy":
+        # the curriculum and the warm-up build their stage envs themselves; the tri-fold pipeline and the tabular
+        # learners have loops of their own
+        raise ConfigError(f"train.collector={mode} applies to single off-policy training runs; this config runs "
+                          f"job={job!r} with algo.kind={cfg['algo'].get('kind', 'offpolicy')!r}, which collects in "
+                          "its own loop: allowed here: train.collector=sync")
     if tr.get("exact_resume", False):
         raise ConfigError(f"train.collector={mode} cannot be combined with train.exact_resume=true (the worker "
                           "processes' timing makes a run non-reproducible); allowed with exact_resume: "

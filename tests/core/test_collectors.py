@@ -104,3 +104,12 @@ def test_bad_collector_settings_are_refused(overrides, message):
     plain = OmegaConf.to_container(compose_cfg(["env=spherenav_stage1", "algo=sac", *overrides]), resolve=True)
     with pytest.raises(ConfigError, match=message):
         check_config(plain)
+
+
+@pytest.mark.parametrize("overrides", [["pipeline=curriculum"], ["env=car_static_a", "algo=nrnh"],
+                                       ["env=ur3_reach", "reward=ur3", "algo=q_learning"]])
+def test_a_process_collector_is_refused_where_a_job_collects_in_its_own_loop(overrides):
+    """The curriculum, the tri-fold pipeline and the tabular learners would silently ignore train.collector."""
+    plain = OmegaConf.to_container(compose_cfg([*overrides, "train.collector=async"]), resolve=True)
+    with pytest.raises(ConfigError, match="train.collector=async applies to single off-policy training runs"):
+        check_config(plain)
