@@ -210,3 +210,29 @@ rows:
     n: 3
     command: "python train.py +experiment=ur3_table3"
     section: "#table-3"
+
+  - item: "Table 3 over 20 random targets, Q-Learning: accuracy error δ_d (%), mean ± sd"
+    paper: 2.98
+    paper_text: "2.98 % (one target)"
+    source:
+      file: ur3_targets/table3.md
+      format: md_table
+      table: 0
+      row: {"Learning technique": "Q-Learning (ours, n=20)"}
+      column: "Accuracy error δ_d"
+    n: 20
+    command: "python train.py +experiment=ur3_table3 'ur3_table3.methods=[q_learning,sarsa]' 'ur3_table3.seeds=[1]' 'ur3_table3.target_seeds=[0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19]'"
+    section: "#random-targets"
+
+  - item: "Table 3 over 20 random targets, SARSA: accuracy error δ_d (%), mean ± sd"
+    paper: 8.48
+    paper_text: "8.48 % (one target)"
+    source:
+      file: ur3_targets/table3.md
+      format: md_table
+      table: 0
+      row: {"Learning technique": "SARSA (ours, n=20)"}
+      column: "Accuracy error δ_d"
+    n: 20
+    command: "python train.py +experiment=ur3_table3 'ur3_table3.methods=[q_learning,sarsa]' 'ur3_table3.seeds=[1]' 'ur3_table3.target_seeds=[0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19]'"
+    section: "#random-targets"
