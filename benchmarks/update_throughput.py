@@ -7,10 +7,11 @@ training uses it), "before" (the same learner without its speed-ups: torchrl's l
 they are, foreach Adam, torchrl's SoftUpdate), plain PyTorch, and with ``--sb3`` Stable-Baselines3
 (``pip install -e .[bench]``; its ``train(gradient_steps=n)`` runs n updates in one call, which favours it).
 Repeats are interleaved so machine noise hits all alike; ratios are ours / other from the same run (higher is
-better).
+better). ``--device cuda`` runs every contestant's networks, optimisers and buffer on the GPU (ours as
+``device=cuda`` builds them), timed with the GPU synchronised.
 
     python benchmarks/update_throughput.py [--algos sac td3 ddpg] [--threads 1 2] [--updates 300]
-                                           [--repeats 3] [--sb3]
+                                           [--repeats 3] [--sb3] [--device cpu|cuda]
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from torch import nn
 from torchrl.objectives import SoftUpdate
 
 from nrnh_torchrl.algorithms import build_algorithm
+from nrnh_torchrl.core.device import resolve_device
 from nrnh_torchrl.core.envs import make_env
 from nrnh_torchrl.core.learner import Learner
 
@@ -38,15 +40,16 @@ def mlp(i: int, o: int) -> nn.Sequential:
 
 
 class Buffer:
-    def __init__(self) -> None:
-        self.obs = torch.randn(BUFFER, OBS)
-        self.act = torch.rand(BUFFER, ACT) * 2 - 1
-        self.rew = torch.randn(BUFFER, 1)
-        self.nobs = torch.randn(BUFFER, OBS)
-        self.done = torch.rand(BUFFER, 1) < 0.01
+    def __init__(self, device: torch.device) -> None:
+        self.device = device
+        self.obs = torch.randn(BUFFER, OBS, device=device)
+        self.act = torch.rand(BUFFER, ACT, device=device) * 2 - 1
+        self.rew = torch.randn(BUFFER, 1, device=device)
+        self.nobs = torch.randn(BUFFER, OBS, device=device)
+        self.done = torch.rand(BUFFER, 1, device=device) < 0.01
 
     def sample(self) -> tuple[torch.Tensor, ...]:
-        idx = torch.randint(BUFFER, (BATCH,))
+        idx = torch.randint(BUFFER, (BATCH,), device=self.device)
         return self.obs[idx], self.act[idx], self.rew[idx], self.nobs[idx], self.done[idx].float()
 
 
@@ -167,7 +170,7 @@ class PlainDDPG:
 class SB3:
     """Stable-Baselines3's own update (``model.train``) on a replay buffer filled with the same kind of data."""
 
-    def __init__(self, algo: str) -> None:
+    def __init__(self, algo: str, device: torch.device) -> None:
         import gymnasium as gym
         import numpy as np
         import stable_baselines3 as sb3
@@ -179,7 +182,7 @@ class SB3:
 
         cls = {"sac": sb3.SAC, "td3": sb3.TD3, "ddpg": sb3.DDPG}[algo]
         kwargs = {"policy_kwargs": {"net_arch": [HIDDEN, HIDDEN]}, "buffer_size": BUFFER, "batch_size": BATCH,
-                  "learning_starts": 0, "device": "cpu"}
+                  "learning_starts": 0, "device": str(device)}
         self.model = cls("MlpPolicy", Dummy(), **kwargs)
         self.model.set_logger(configure(None, []))
         rb, g = self.model.replay_buffer, np.random.default_rng(0)
@@ -197,7 +200,7 @@ class SB3:
 class Ours:
     """Our registry-built learner sampling from a torchrl TensorDictReplayBuffer."""
 
-    def __init__(self, algo: str, before: bool = False) -> None:
+    def __init__(self, algo: str, device: torch.device, before: bool = False) -> None:
         from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
         from torchrl.data.replay_buffers import RandomSampler
 
@@ -209,7 +212,7 @@ class Ours:
         algo_cfg["fast_losses"] = not before
         env = make_env(env_cfg, None, 0, None)
         assert env.observation_spec["observation"].shape[-1] == OBS
-        parts = build_algorithm(algo_cfg, env)
+        parts = build_algorithm(algo_cfg, env, device)
         if before:  # the learner without its speed-ups: torchrl's losses, foreach Adam, torchrl's SoftUpdate
             for g in parts.groups.values():
                 group = g.optimizer.param_groups[0]
@@ -223,7 +226,8 @@ class Ours:
         td["next", "reward"] = torch.randn(BUFFER, 1)
         td["next", "done"] = torch.rand(BUFFER, 1) < 0.01
         td["next", "terminated"] = td["next", "done"].clone()
-        self.rb = TensorDictReplayBuffer(storage=LazyTensorStorage(BUFFER), sampler=RandomSampler(), batch_size=BATCH)
+        self.rb = TensorDictReplayBuffer(storage=LazyTensorStorage(BUFFER, device=device), sampler=RandomSampler(),
+                                         batch_size=BATCH)
         self.rb.extend(td.select("observation", "action", ("next", "observation"), ("next", "reward"),
                                  ("next", "done"), ("next", "terminated")))
         env.close()
@@ -234,18 +238,27 @@ class Ours:
         self.learner.update(self.sample(), report=False)
 
 
+def synchronize(device: torch.device) -> None:
+    if device.type == "cuda":
+        torch.cuda.synchronize(device)
+
+
 def rate(model: object, buf: Buffer, n: int) -> float:
-    """Updates per second over ``n`` updates, after 10 warm-up updates."""
+    """Updates per second over ``n`` updates, after 10 warm-up updates (the GPU drained before each clock read)."""
     if isinstance(model, SB3):
         model.run(10)
+        synchronize(buf.device)
         t = time.perf_counter()
         model.run(n)
+        synchronize(buf.device)
         return n / (time.perf_counter() - t)
     for _ in range(10):
         model.update(buf)
+    synchronize(buf.device)
     t = time.perf_counter()
     for _ in range(n):
         model.update(buf)
+    synchronize(buf.device)
     return n / (time.perf_counter() - t)
 
 
@@ -256,11 +269,14 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--algos", nargs="+", default=["sac", "td3", "ddpg"])
     ap.add_argument("--sb3", action="store_true", help="also time Stable-Baselines3 (pip install -e .[bench])")
+    ap.add_argument("--device", default="cpu", help="cpu, cuda or cuda:<index>: where every contestant learns")
     args = ap.parse_args()
+    device = resolve_device(args.device)
     torch.manual_seed(0)
-    buf = Buffer()
+    buf = Buffer(device)
     plain = {"sac": PlainSAC, "td3": PlainTD3, "ddpg": PlainDDPG}
-    print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs")
+    gpu = f"; {torch.cuda.get_device_name(device)}" if device.type == "cuda" else ""
+    print(f"load average (1, 5, 15 min) at start: {os.getloadavg()}; {os.cpu_count()} CPUs; device {device}{gpu}")
     sb3_cols = "| SB3 upd/s | ours/SB3 " if args.sb3 else ""
     print(f"| algo | threads | ours upd/s | before upd/s | plain upd/s {sb3_cols}| ours/plain "
           f"| before/plain |")
@@ -268,9 +284,11 @@ def main() -> None:
     for algo in args.algos:
         for threads in args.threads:
             torch.set_num_threads(threads)
-            models = {"ours": Ours(algo), "before": Ours(algo, before=True), "plain": plain[algo]()}
+            with torch.device(device):  # the plain contestants' modules and tensors are created there
+                models = {"ours": Ours(algo, device), "before": Ours(algo, device, before=True),
+                          "plain": plain[algo]()}
             if args.sb3:
-                models["sb3"] = SB3(algo)
+                models["sb3"] = SB3(algo, device)
             torch.set_num_threads(threads)  # in case a library changed it while building
             rates: dict[str, list[float]] = {k: [] for k in models}
             for _ in range(args.repeats):  # interleaved: drifting load hits every contestant alike

@@ -9,7 +9,10 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from typing import Any
 
+import torch
+
 from nrnh_torchrl.core.collectors import MULTI_MODES, collector_mode, collector_workers
+from nrnh_torchrl.core.device import CPU, resolve_device
 from nrnh_torchrl.core.errors import ConfigError
 from nrnh_torchrl.core.run_logger import BACKENDS
 from nrnh_torchrl.core.scene_replay import scene_replay_settings
@@ -101,6 +104,14 @@ def _check_num_envs(cfg: Mapping) -> None:
                           "algo.n_step=1, train.collector=sync and no failed-scene replay")
 
 
+def _job(cfg: Mapping) -> str:
+    """The job a config runs (``job=auto``: the tri-fold pipeline on the car envs, else a training run)."""
+    job = cfg.get("job", "auto")
+    if job == "auto":
+        job = "trifold" if cfg["env"].get("family") == "car" else "train"
+    return job
+
+
 def _check_collector(cfg: Mapping) -> None:
     """``train.collector`` and ``train.collector_workers``; a process collector is refused with exact resume (its
     workers' timing decides which weights collect which frame), and the multi modes with the options that follow
@@ -110,9 +121,7 @@ def _check_collector(cfg: Mapping) -> None:
     collector_workers(tr, mode)
     if mode == "sync":
         return
-    job = cfg.get("job", "auto")
-    if job == "auto":
-        job = "trifold" if cfg["env"].get("family") == "car" else "train"
+    job = _job(cfg)
     if job != "train" or cfg["algo"].get("kind", "offpolicy") != "offpolicy":
         # the curriculum and the warm-up build their stage envs themselves; the tri-fold pipeline and the tabular
         # learners have loops of their own
@@ -135,20 +144,28 @@ def _check_collector(cfg: Mapping) -> None:
                           "batches interleave several workers' steps); allowed: train.collector=sync or async")
 
 
-def _check_device(device: Any) -> None:
-    """``device``: the learner runs on the CPU. ``cuda`` is refused in one line that says whether torch sees a GPU
-    at all, rather than training on the CPU while the config says otherwise."""
-    if device == "cpu":
-        return
-    if isinstance(device, str) and device.split(":")[0] in ("cuda", "auto"):
-        import torch
+def learner_device(cfg: Mapping) -> torch.device:
+    """The device the config's learner runs on: ``device`` resolved (:func:`resolve_device`).
 
-        if not torch.cuda.is_available():
-            raise ConfigError(f"device={device!r}: torch sees no CUDA GPU on this machine "
-                              "(torch.cuda.is_available() is false); run on the CPU with device=cpu")
-        raise ConfigError(f"device={device!r} is not supported: networks, losses and replay run on the CPU; "
-                          "allowed: device=cpu")
-    raise ConfigError(f"device={device!r} is invalid; allowed: cpu")
+    Off the CPU it runs the off-policy learner of a training run or a curriculum with in-process collection. The
+    tri-fold pipeline, the tabular learners and the process collectors train on the CPU: ``device=auto`` then
+    means the CPU, and an explicit ``cuda`` is refused in one line rather than silently run there.
+    """
+    spec = cfg.get("device", "cpu")
+    device = resolve_device(spec)
+    if device.type == "cpu":
+        return device
+    job, kind, mode = _job(cfg), cfg["algo"].get("kind", "offpolicy"), collector_mode(cfg["train"])
+    if job in ("train", "curriculum") and kind == "offpolicy" and mode == "sync":
+        return device
+    if spec == "auto":
+        return CPU
+    if mode != "sync":
+        raise ConfigError(f"device={spec!r} cannot be combined with train.collector={mode} (its workers act with "
+                          "the learner's weights in CPU shared memory); allowed with a GPU learner: "
+                          "train.collector=sync")
+    raise ConfigError(f"device={spec!r} runs the off-policy learner (job=train or curriculum); this config runs "
+                      f"job={job!r} with algo.kind={kind!r}, which trains on the CPU: allowed here: device=cpu")
 
 
 def check_config(cfg: Mapping) -> None:
@@ -189,7 +206,7 @@ def check_config(cfg: Mapping) -> None:
                           f"{cfg['algo']['batch_size']}; expected buffer_size >= batch_size (a batch is drawn from it)")
     if not 0.0 <= cfg["algo"].get("gamma", 0.0) <= 1.0:
         raise ConfigError(f"algo.gamma={cfg['algo']['gamma']!r} is invalid; expected a number in [0, 1]")
-    _check_device(cfg.get("device", "cpu"))
+    learner_device(cfg)
     if cfg["threads"] != "auto" and not (isinstance(cfg["threads"], int) and cfg["threads"] >= 1):
         raise ConfigError(f"threads={cfg['threads']!r} is invalid; expected 'auto' or an integer >= 1")
     if cfg["logger"]["backend"] not in BACKENDS:

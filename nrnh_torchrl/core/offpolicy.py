@@ -35,6 +35,7 @@ from nrnh_torchrl.core.checkpoint import (
     expand_replay_state,
 )
 from nrnh_torchrl.core.collectors import collector_mode, collector_workers, make_collector
+from nrnh_torchrl.core.device import CPU, module_device
 from nrnh_torchrl.core.envs import OBS_KEY, RAW_OBS_KEY, copy_obs_stats, gym_envs, obs_normalizer, raw_replay
 from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner
@@ -95,13 +96,27 @@ def finished_episodes(batch: TensorDictBase, term_names: list[str]) -> list[Epis
     return out
 
 
-def make_replay(algo: Mapping) -> TensorDictReplayBuffer:
-    """Uniform replay (the prioritized samplers need torchrl's C++ extension, which is not always available)."""
+def make_replay(algo: Mapping, device: torch.device = CPU) -> TensorDictReplayBuffer:
+    """Uniform replay on the learner's ``device`` (the prioritized samplers need torchrl's C++ extension, which is
+    not always available). Batches are drawn where they are stored, so a GPU learner samples on the GPU."""
     return TensorDictReplayBuffer(
-        storage=LazyTensorStorage(int(algo["buffer_size"])),
+        storage=LazyTensorStorage(int(algo["buffer_size"]), device=device),
         sampler=RandomSampler(),
         batch_size=int(algo["batch_size"]),
     )
+
+
+def load_replay(replay: TensorDictReplayBuffer, compact: dict) -> None:
+    """Load a checkpoint's replay state (:func:`compact_replay_state`) into ``replay``, on the buffer's device.
+
+    torchrl assigns the loaded tensors to an empty storage as they are (on the CPU, where checkpoints load), so a
+    buffer on another device gets them moved there.
+    """
+    replay.load_state_dict(expand_replay_state(compact, replay.storage.max_size))
+    storage = replay.storage
+    device = getattr(storage, "device", None)
+    if storage._storage is not None and device is not None and torch.device(device) != storage._storage.device:
+        storage._storage = storage._storage.to(device)
 
 
 def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBase]:
@@ -149,6 +164,8 @@ def normalizing_sampler(sample: Callable[[], TensorDictBase], env: EnvBase) -> C
     def normalized() -> TensorDictBase:
         batch = sample()
         loc, scale = loc_scale(norm, OBS_KEY)
+        if batch.device is not None and batch.device != loc.device:  # a GPU learner's batch, CPU env statistics
+            loc, scale = loc.to(batch.device), scale.to(batch.device)
         batch[OBS_KEY] = (batch[OBS_KEY] - loc) / scale
         batch["next", OBS_KEY] = (batch["next", OBS_KEY] - loc) / scale
         return batch
@@ -183,7 +200,9 @@ class OffPolicyPhase:
         self.term_names = term_names
         self.ckpts = CheckpointManager(self.run_dir, keep=cfg["train"]["keep_checkpoints"])
         algo = cfg["algo"]
-        self.replay = replay if replay is not None else make_replay(algo)
+        # the learner's device: where the algorithm was built (nrnh_torchrl/core/device.py); the envs stay on the CPU
+        self.device = module_device(parts.loss)
+        self.replay = replay if replay is not None else make_replay(algo, self.device)
         # called after each periodic evaluation with (eval history, frames); True ends training early
         self.stop_fn = stop_fn
         self.log_prefix = log_prefix
@@ -254,7 +273,7 @@ class OffPolicyPhase:
         for key, module in self.parts.extra_modules.items():
             module.load_state_dict(state["extra_modules"][key])
         if state.get("replay") is not None:
-            self.replay.load_state_dict(expand_replay_state(state["replay"], self.replay.storage.max_size))
+            load_replay(self.replay, state["replay"])
             if state.get("n_step_pending") is not None and self.n_step is not None:
                 self.n_step.pending = state["n_step_pending"]
                 self._flush_n_step()
@@ -410,7 +429,10 @@ class OffPolicyPhase:
             workers=collector_workers(tr, mode),
             # a resumed run's workers draw fresh episodes, not those the run began with
             seed=int(self.cfg["seed"]) + p.frames,
+            # a GPU learner: the collector acts with its own CPU copy of the policy, refreshed after each batch
+            policy_device=None if self.device.type == "cpu" else CPU,
         )
+        refresh_weights = mode != "sync" or self.device.type != "cpu"
         batches = iter(collector)
         every_eval, every_ckpt = int(ev["every_frames"]), int(tr["checkpoint_every_frames"])
         every_log = int(self.cfg["logger"].get("log_every_frames", 1000))
@@ -439,7 +461,7 @@ class OffPolicyPhase:
                         last_losses = reported or last_losses
                 if self.parts.on_batch is not None:
                     self.parts.on_batch(p.frames)
-                if mode != "sync":  # the workers collect the next batches with the weights just learnt
+                if refresh_weights:  # the next batches are collected with the weights just learnt
                     collector.update_policy_weights_()
                 if p.frames >= next_log:
                     next_log += every_log

@@ -9,7 +9,7 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from nrnh_torchrl.core.checkpoint import resolve_resume
-from nrnh_torchrl.core.config_check import check_config
+from nrnh_torchrl.core.config_check import check_config, learner_device
 from nrnh_torchrl.core.learner import set_threads
 from nrnh_torchrl.core.rng import seed_everything
 from nrnh_torchrl.core.run_logger import hydra_run_dir, refuse_occupied_run_dir, run_lock, trim_csv_logs
@@ -65,6 +65,7 @@ def run(cfg: DictConfig, run_dir: Path | None = None) -> dict:
             "algo": plain["algo"]["name"],
             "reward": (reward_cfg or {}).get("name"),
             "seed": int(plain["seed"]),
+            "device": str(learner_device(plain)),
             **result,
             "wall_time_s": time.perf_counter() - t0,
             "run_dir": str(run_dir),

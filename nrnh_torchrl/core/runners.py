@@ -13,6 +13,7 @@ from pathlib import Path
 
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.core.checkpoint import restore_or_raise
+from nrnh_torchrl.core.config_check import learner_device
 from nrnh_torchrl.core.envs import UnbatchedView, make_env, reward_term_names
 from nrnh_torchrl.core.offpolicy import OffPolicyPhase
 from nrnh_torchrl.core.registry import Registry
@@ -35,7 +36,7 @@ def run_offpolicy(plain: dict, run_dir: Path, resume: dict | None) -> dict:
                         frozen_norm=True)
     logger = None
     try:
-        parts = build_algorithm(plain["algo"], UnbatchedView(train_env))
+        parts = build_algorithm(plain["algo"], UnbatchedView(train_env), learner_device(plain))
         resume_step = None if resume is None else int(resume["state"]["progress"]["frames"])
         logger = make_logger(plain["logger"], run_dir, exp_name(plain), resume_step)
         phase = OffPolicyPhase(plain, run_dir, train_env, eval_env, parts, logger, reward_term_names(train_env),

@@ -18,6 +18,7 @@ from tensordict.nn import TensorDictModuleBase
 from torchrl.envs import ObservationNorm, TransformedEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
+from nrnh_torchrl.core.device import module_device
 from nrnh_torchrl.core.envs import OBS_KEY, episode_step_limit, gym_unwrapped, obs_normalizer
 from nrnh_torchrl.evaluation.metrics import Episode, outcome_of
 
@@ -26,11 +27,15 @@ class DirectPolicy:
     """obs (NumPy, or a Dict space's dict) -> env action: affine normalisation, the policy, action decoding.
 
     Discrete policies emit torchrl's one-hot (or categorical) actions; a gymnasium ``Discrete`` env wants the
-    index, so ``discrete=True`` decodes it.
+    index, so ``discrete=True`` decodes it. A policy on a GPU (a GPU learner's, during training) gets the
+    observations there and hands its action back to the CPU.
     """
 
     def __init__(self, policy: TensorDictModuleBase, loc: torch.Tensor | None, scale: torch.Tensor | None,
                  discrete: bool = False) -> None:
+        self.device = module_device(policy)
+        if loc is not None:
+            loc, scale = loc.to(self.device), scale.to(self.device)
         self.policy, self.loc, self.scale, self.discrete = policy, loc, scale, discrete
 
     @classmethod
@@ -45,9 +50,10 @@ class DirectPolicy:
         return cls(policy, norm.loc.detach().clone(), norm.scale.detach().clone(), discrete)
 
     def _act(self, x: torch.Tensor) -> torch.Tensor:
+        x = x.to(self.device)
         if self.loc is not None:
             x = (x - self.loc) / self.scale
-        return self.policy(TensorDict({OBS_KEY: x}, batch_size=x.shape[:-1]))["action"]
+        return self.policy(TensorDict({OBS_KEY: x}, batch_size=x.shape[:-1]))["action"].cpu()
 
     def __call__(self, obs: np.ndarray | dict) -> np.ndarray | int:
         if isinstance(obs, dict):

@@ -89,8 +89,9 @@ def suite_dir(run: Run, suite: str) -> Path:
 
 
 def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str | int = "auto",
-                  force: bool = False, extra: Sequence[str] = ()) -> dict[tuple[Path, str], dict]:
-    """Both suites' results for every run; evaluates (all in one pool) only what has no ``results.json`` yet."""
+                  force: bool = False, extra: Sequence[str] = (),
+                  suites: Sequence[str] = SUITES) -> dict[tuple[Path, str], dict]:
+    """The ``suites``' results for every run; evaluates (all in one pool) only what has no ``results.json`` yet."""
     from nrnh_torchrl.evaluation.compose import evaluate_config
     from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint
     from nrnh_torchrl.evaluation.suite_run import run_suites
@@ -99,14 +100,14 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
     jobs = []
     for run in runs:
         checkpoint = resolve_checkpoint(run.path).path.resolve()  # the run's newest good checkpoint
-        for suite in SUITES:
+        for suite in suites:
             cfg = evaluate_config(suite, [f"checkpoint={checkpoint}", *overrides])
             if force or stale_results(suite_dir(run, suite) / "results.json", cfg):
                 jobs.append((cfg, suite_dir(run, suite)))
     if jobs:
         run_suites(jobs)
     return {(run.path, suite): json.loads((suite_dir(run, suite) / "results.json").read_text())
-            for run in runs for suite in SUITES}
+            for run in runs for suite in suites}
 
 
 def stale_results(path: Path, cfg: Mapping) -> bool:
@@ -130,7 +131,7 @@ def stale_results(path: Path, cfg: Mapping) -> bool:
 
 
 # ------------------------------------------------------------------------------------------------ tables
-def _cell(values: Sequence[float | None], nd: int) -> str:
+def seeds_cell(values: Sequence[float | None], nd: int) -> str:
     """Mean over seeds, then each seed's value."""
     vals = [v for v in values if v is not None]
     if not vals:
@@ -139,7 +140,7 @@ def _cell(values: Sequence[float | None], nd: int) -> str:
     return fmt(mean, nd) if len(vals) == 1 else f"{fmt(mean, nd)} ({' / '.join(fmt(v, nd) for v in vals)})"
 
 
-def _pooled_ci(rows: Sequence[Mapping], rate: str = "success_rate") -> str:
+def pooled_ci(rows: Sequence[Mapping], rate: str = "success_rate") -> str:
     k, n, lo, hi = pooled_successes(rows, rate)
     return f"{k}/{n} [{lo:.3f}, {hi:.3f}]"
 
@@ -167,9 +168,9 @@ def controlled_table(env: str, runs: Sequence[Run], results: Mapping) -> list[st
               *(f"{a.upper()} (thesis)" for a in ("sac", "td3") if a in thesis)]
     body = []
     for key, label, nd in METRICS:
-        body.append([label, *(_cell([m[key] for m in per_algo[a]], nd) for a in algos),
+        body.append([label, *(seeds_cell([m[key] for m in per_algo[a]], nd) for a in algos),
                      *(fmt(thesis[a][key], nd) for a in ("sac", "td3") if a in thesis)])
-    body.append(["Success, all seeds pooled [95 % Wilson]", *(_pooled_ci(per_algo[a]) for a in algos),
+    body.append(["Success, all seeds pooled [95 % Wilson]", *(pooled_ci(per_algo[a]) for a in algos),
                  *("–" for a in ("sac", "td3") if a in thesis)])
     body.append(["Seeds × episodes", *(f"{len(per_algo[a])} × {per_algo[a][0]['n']}" for a in algos),
                  *("n not stated" for a in ("sac", "td3") if a in thesis)])
@@ -199,7 +200,7 @@ def unseen_table(env: str, runs: Sequence[Run], results: Mapping) -> list[str]:
         for a in algos:
             ms = _rows([r for r in runs if r.algo == a], results, "unseen", cid)
             for key, nd in UNSEEN_COLUMNS:
-                row.append(_cell([m[key] for m in ms], nd))
+                row.append(seeds_cell([m[key] for m in ms], nd))
                 means[a, key].append(mean_or_none(m[key] for m in ms))
         for a in ("sac", "td3"):
             t = thesis[a].get(cid, {})

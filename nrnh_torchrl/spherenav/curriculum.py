@@ -25,12 +25,13 @@ from omegaconf import DictConfig, OmegaConf
 from envs.perturb.config import unperturbed
 from nrnh_torchrl.algorithms import build_algorithm
 from nrnh_torchrl.algorithms.base import AlgorithmParts
-from nrnh_torchrl.core.checkpoint import CheckpointManager, expand_replay_state
-from nrnh_torchrl.core.config_check import check_config
+from nrnh_torchrl.core.checkpoint import CheckpointManager
+from nrnh_torchrl.core.config_check import check_config, learner_device
+from nrnh_torchrl.core.device import module_device
 from nrnh_torchrl.core.envs import make_env, obs_normalizer, reward_term_names
 from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner, set_threads
-from nrnh_torchrl.core.offpolicy import OffPolicyPhase, make_replay
+from nrnh_torchrl.core.offpolicy import OffPolicyPhase, load_replay, make_replay
 from nrnh_torchrl.core.rng import seed_everything
 from nrnh_torchrl.core.run_logger import hydra_run_dir, make_logger, refuse_occupied_run_dir, run_lock
 from nrnh_torchrl.core.summary import write_summary
@@ -174,7 +175,7 @@ class Curriculum:
         reward_cfg = self.plain.get("reward")
         order = list(self.cur["order"])
         first = make_env(self.cur["stages"][order[0]], reward_cfg, seed, self.plain["obs_norm"])
-        parts = build_algorithm(self.plain["algo"], first)
+        parts = build_algorithm(self.plain["algo"], first, learner_device(self.plain))
         self.obs_shape = tuple(first.observation_spec["observation"].shape)
         first.close()
         logger = make_logger(self.plain["logger"], self.run_dir, f"curriculum_{self.plain['algo']['name']}_s{seed}")
@@ -236,8 +237,8 @@ class Curriculum:
         norm_state = state.get("obs_norm") if self.cur["carry"]["obs_norm"] else None
         replay = None
         if self.cur["carry"]["replay"] and state.get("replay") is not None:
-            replay = make_replay(self.plain["algo"])
-            replay.load_state_dict(expand_replay_state(state["replay"], replay.storage.max_size))
+            replay = make_replay(self.plain["algo"], module_device(parts.loss))
+            load_replay(replay, state["replay"])
         elif self.cur["carry"]["replay"]:
             log.warning("curriculum.carry.replay=true, but %s holds no replay buffer (it was written with "
                         "train.save_replay_buffer=false): the stage starts with an empty one", path)

@@ -38,6 +38,7 @@ def finetune_config(ckpt_cfg: Mapping, entry: SuiteEntry, settings: Mapping) -> 
     utd = float(settings.get("utd_ratio") or cfg["train"]["utd_ratio"])
     frames = math.ceil(int(settings["gradient_steps"]) / utd)
     cfg["env"], cfg["seed"] = entry.env, int(entry.train_seed)
+    cfg["device"] = "cpu"  # the suites fine-tune on the CPU, also an agent trained on a GPU
     cfg["train"].update(total_frames=frames, frames_per_batch=int(settings["frames_per_batch"]), init_random_frames=0,
                         utd_ratio=utd, checkpoint_every_frames=frames + 1, keep_checkpoints=1,
                         save_replay_buffer=False, progress_bar=False,

@@ -40,7 +40,7 @@ CONFIG_CASES = [
      "algo.critic_layer_norm='yes' is invalid; allowed: true, false"),
     ("string_utd", QUIET + ["train.utd_ratio=fast"], "train.utd_ratio='fast' is invalid; expected a number > 0.0"),
     ("gpu_device", QUIET + ["device=cuda"], "device='cuda'"),
-    ("unknown_device", QUIET + ["device=tpu"], "device='tpu' is invalid; allowed: cpu"),
+    ("unknown_device", QUIET + ["device=tpu"], "device='tpu' is invalid; allowed: cpu, cuda, cuda:<index> or auto"),
     ("unknown_collector", QUIET + ["train.collector=ray"],
      "train.collector='ray' is not known; allowed: sync, async, multi_sync, multi_async"),
     ("collector_workers_zero", QUIET + ["train.collector=multi_async", "train.collector_workers=0"],
