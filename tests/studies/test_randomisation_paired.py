@@ -48,7 +48,7 @@ def test_pooled_success_retention_and_paired_counts(tmp_path):
 
 def test_agents_that_met_other_episodes_are_refused(tmp_path):
     w = [_suite(tmp_path / "a", {"RB-LN-0.00": "ss", "RB-HW": "ss"})]
-    with pytest.raises(ConfigError, match=r"did not run the same episodes of RB-LN-0.00 \(seed, n: 99, 2 against 7, 2\)"):
+    with pytest.raises(ConfigError, match=r"not run the same episodes of RB-LN-0.00 \(seed, n: 99, 2 against 7, 2\)"):
         paired_table(w, [_suite(tmp_path / "b", {"RB-LN-0.00": "ss", "RB-HW": "ss"}, seed=7)], "RB-LN-0.00")
     with pytest.raises(ConfigError, match=r"agents of different envs \(spherenav_stage5 against spherenav_stage4\)"):
         paired_table(w, [_suite(tmp_path / "c", {"RB-LN-0.00": "ss", "RB-HW": "ss"}, env="spherenav_stage4")],
