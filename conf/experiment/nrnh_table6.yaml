@@ -51,6 +51,11 @@ nrnh_table6:
   # extra runs of one method on other envs (paper: NRNH-AR 86 % in the dynamic arena)
   extra_envs:
     dynamic: {method: NRNH-AR, env: car_dynamic}
+  # other arenas, run after the base arena's runs: name -> {env, methods}; a method with `init_from: <method>`
+  # starts from the same seed's run of that method in the base arena (+experiment=nrnh_arenas)
+  arenas: null
+  # one agent's path from above: {arena: <name of arenas>, method: <one of its methods>, file: <png>}
+  path_figure: null
   # the paper's Table 6 (%) and dynamic-arena result
   paper: {DQN: 81.90, DDPG: 56.19, TD3: 68.57, NRNH-AR: 97.62, DDPG-m: 86.19, TD3-m: 96.19, dynamic: 86.0}
   # a method "reaches" a success level when the success rate over this many consecutive DRL episodes does

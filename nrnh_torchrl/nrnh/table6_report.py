@@ -109,6 +109,20 @@ def _curves(path: Path, title: str, methods: Sequence[str], by_method: Mapping[s
     plt.close(fig)
 
 
+def _table6_lines(rows: Sequence[Mapping], job: Mapping) -> list[str]:
+    """Table 6's columns, one line per method (its seeds pooled)."""
+    lines = ["| method | paper accuracy | DRL episodes successful (paper's measure) | final eval success | "
+             f"episodes to {int(100 * job['reach_level'])} % (per seed) | mean eval return | wall s / run |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        name = r["method"] + (f" ({r['group']})" if "group" in r else "")
+        reach = ", ".join("-" if e is None else str(e) for e in r["episodes_to_reach"])
+        paper_s = "-" if r["paper_pct"] is None else f"{r['paper_pct']:.2f} %"
+        lines.append(f"| {name} | {paper_s} | {_pct(r['train_k'], r['train_n'])} | {_pct(r['eval_k'], r['eval_n'])} "
+                     f"| {reach} | {r['mean_eval_return']:.2f} | {r['mean_wall_s']:.0f} |")
+    return lines
+
+
 def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, wall: float,
                  cnn2_dir: Path | None) -> dict:
     """Write table6.{md,csv,json}, fig11.png and fig12.png into ``out``; returns their paths and the rows."""
@@ -122,6 +136,10 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
     rows = [_row(m, table[m], job, paper.get(m)) for m in job["methods"] if m in table]
     extra = [{"group": g, **_row(spec["method"], by_group[g][spec["method"]], job, paper.get(g))}
              for g, spec in (job["extra_envs"] or {}).items() if spec["method"] in by_group.get(g, {})]
+    arenas = {name: {"env": spec["env"],
+                     "rows": [_row(m, by_group[f"arena_{name}"][m], job, None) for m in spec["methods"]
+                              if m in by_group.get(f"arena_{name}", {})]}
+              for name, spec in (job.get("arenas") or {}).items()}
     t4 = _table4(table.get("NRNH-AR", []))
     loaded_runs = [r for methods in by_group.values() for results in methods.values() for r in results]
     run_wall = sum(s["wall_time_s"] for s, _ in loaded_runs)
@@ -130,15 +148,10 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
              f"CNN2 in the loop: {cnn2_dir if cnn2_dir else 'no (ground-truth collision case)'}; "
              f"this invocation {wall:.0f} s (runs with a summary.json from before are not re-run); the "
              f"{len(loaded_runs)} runs' own wall times sum to {run_wall:.0f} s, {job['workers']} at a time.", "",
-             "| method | paper accuracy | DRL episodes successful (paper's measure) | final eval success | "
-             f"episodes to {int(100 * job['reach_level'])} % (per seed) | mean eval return | wall s / run |",
-             "|---|---|---|---|---|---|---|"]
-    for r in rows + extra:
-        name = r["method"] + (f" ({r['group']})" if "group" in r else "")
-        reach = ", ".join("-" if e is None else str(e) for e in r["episodes_to_reach"])
-        paper_s = "-" if r["paper_pct"] is None else f"{r['paper_pct']:.2f} %"
-        lines.append(f"| {name} | {paper_s} | {_pct(r['train_k'], r['train_n'])} | {_pct(r['eval_k'], r['eval_n'])} "
-                     f"| {reach} | {r['mean_eval_return']:.2f} | {r['mean_wall_s']:.0f} |")
+             *_table6_lines(rows + extra, job)]
+    for name, arena in arenas.items():
+        if arena["rows"]:
+            lines += ["", f"## Arena ({name}): `{arena['env']}`", "", *_table6_lines(arena["rows"], job)]
     t4_by_method = {m: _table4(table[m]) for m in job.get("table4_methods") or ["NRNH-AR"] if table.get(m)}
     for method, t4_rows in t4_by_method.items():
         lines += ["", f"## Table 4 ({method}, mean over seeds)", "",
@@ -159,11 +172,12 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
         w = csv.writer(fh)
         w.writerow(["method", "group", "paper_pct", "train_k", "train_n", "train_success", "eval_k", "eval_n",
                     "eval_success", "episodes_to_reach"])
-        for r in rows + extra:
+        arena_rows = [{**r, "group": f"arena_{name}"} for name, a in arenas.items() for r in a["rows"]]
+        for r in rows + extra + arena_rows:
             w.writerow([r["method"], r.get("group", "table6"), r["paper_pct"], r["train_k"], r["train_n"],
                         r["train_success"], r["eval_k"], r["eval_n"], r["eval_success"],
                         " ".join(str(e) for e in r["episodes_to_reach"])])
-    (out / "table6.json").write_text(json.dumps({"rows": rows, "extra": extra, "table4": t4,
+    (out / "table6.json").write_text(json.dumps({"rows": rows, "extra": extra, "arenas": arenas, "table4": t4,
                                                  "table4_by_method": t4_by_method, "wall_time_s": wall,
                                                  "runs_wall_time_s": run_wall,
                                                  "commands": list(commands.values())}, indent=1))
@@ -171,4 +185,4 @@ def write_report(out: Path, job: Mapping, runs: list[tuple], commands: Mapping, 
     _curves(out / "fig12.png", "DRL episode reward: '-m' variants vs NRNH-AR (Fig. 12)", FIG12, table)
     if job.get("figure"):  # one more figure over every method run (e.g. the phase orders)
         _curves(out / job["figure"]["file"], job["figure"]["title"], list(table), table)
-    return {"table_md": str(md), "rows": rows, "extra": extra, "table4": t4, "wall_time_s": wall}
+    return {"table_md": str(md), "rows": rows, "extra": extra, "arenas": arenas, "table4": t4, "wall_time_s": wall}

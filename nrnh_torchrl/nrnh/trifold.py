@@ -11,12 +11,14 @@ from __future__ import annotations
 import json
 import logging
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.data.replay_buffers import RandomSampler
+from torchrl.envs import TransformedEnv
 
 from nrnh_torchrl.core.checkpoint import atomic_save, load_checkpoint
 from nrnh_torchrl.core.config_check import check_config
@@ -241,10 +243,11 @@ def _run_phases(plain: dict, run_dir: Path, done: list[Path], phases: list[str],
 
 
 
-def evaluate_saved_agent(state: Mapping, cnn2: Path | None, episodes: int, seed: int) -> dict:
-    """Deterministic episodes of a saved tri-fold agent (the state of ``phases/<n>_drl.pt`` with NRNH-AR's DRL
-    loss), with CNN2 (the weights at ``cnn2``) classifying the views in the loop, or the simulator's collision case
-    when ``cnn2`` is None. The episodes are those of :func:`evaluate_car` from ``seed``."""
+@contextmanager
+def saved_agent(state: Mapping, cnn2: Path | None, seed: int) -> Iterator[tuple[TransformedEnv, object]]:
+    """A saved tri-fold agent (the state of ``phases/<n>_drl.pt`` with NRNH-AR's DRL loss) on its env seeded with
+    ``seed``: (env, deterministic policy), with CNN2 (the weights at ``cnn2``) classifying the views in the loop,
+    or the simulator's collision case when ``cnn2`` is None. The env is closed on leaving."""
     plain = state["config"]
     algo = plain["algo"]
     if "nets" not in state:
@@ -256,6 +259,13 @@ def evaluate_saved_agent(state: Mapping, cnn2: Path | None, episodes: int, seed:
         nets.load_state_dict(state["nets"])
         spec = {**plain["pipeline"]["drl"], "actions": list(plain["env"]["params"]["actions"])}
         parts = phase_parts("drl", spec, nets, algo, env, case_key(cnn2), pretrained=True)
-        return evaluate_car(env, parts.eval_policy, episodes, seed, outcomes=True)
+        yield env, parts.eval_policy
     finally:
         env.close()
+
+
+def evaluate_saved_agent(state: Mapping, cnn2: Path | None, episodes: int, seed: int) -> dict:
+    """Deterministic episodes of a saved tri-fold agent (:func:`saved_agent`): those of :func:`evaluate_car` from
+    ``seed``."""
+    with saved_agent(state, cnn2, seed) as (env, policy):
+        return evaluate_car(env, policy, episodes, seed, outcomes=True)
