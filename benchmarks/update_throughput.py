@@ -284,9 +284,9 @@ def main() -> None:
     for algo in args.algos:
         for threads in args.threads:
             torch.set_num_threads(threads)
+            models = {"ours": Ours(algo, device), "before": Ours(algo, device, before=True)}
             with torch.device(device):  # the plain contestants' modules and tensors are created there
-                models = {"ours": Ours(algo, device), "before": Ours(algo, device, before=True),
-                          "plain": plain[algo]()}
+                models["plain"] = plain[algo]()
             if args.sb3:
                 models["sb3"] = SB3(algo, device)
             torch.set_num_threads(threads)  # in case a library changed it while building

@@ -21,7 +21,8 @@ seed: 1
 # Continue an interrupted run: a run folder (its newest good checkpoint is used) or a checkpoint file.
 resume: null
 # Where the learner runs: cpu | cuda | cuda:<index> | auto (a GPU where torch sees one). Off the CPU the networks,
-# losses, optimiser states and replay buffer live on the GPU; the envs and the acting policy copy stay on the CPU.
+# losses, optimiser states and replay buffer live on the GPU; the envs and a CPU twin of the policy act. A resumed
+# run learns on the device its own command names (resume=<run> device=cuda), whatever the first run used.
 device: cpu
 # Torch intra-op threads for the learner. "auto" = 1 (one learner thread: 2 threads competing with the
 # simulator on 2 cores are far slower). Set an int to override.

@@ -164,13 +164,14 @@ def compact_replay_state(replay: Any) -> dict:
     # a shallow copy keeps the OrderedDict's _metadata (TensorDict's batch size), which loading needs
     trimmed = copy.copy(rows)
     for key, t in rows.items():
-        trimmed[key] = t[:n].clone()
+        trimmed[key] = t[:n].to("cpu", copy=True)  # one copy, also from a GPU learner's buffer
     storage["_storage"] = trimmed
     return {"compact_replay": True, "state": state}
 
 
-def expand_replay_state(saved: dict, max_size: int) -> dict:
-    """Undo :func:`compact_replay_state` for a storage of ``max_size`` rows (a full state passes through)."""
+def expand_replay_state(saved: dict, max_size: int, device: torch.device | None = None) -> dict:
+    """Undo :func:`compact_replay_state` for a storage of ``max_size`` rows on ``device`` (default: where the saved
+    rows are); a full state passes through."""
     if not saved.get("compact_replay"):
         return saved
     state = saved["state"]
@@ -184,7 +185,7 @@ def expand_replay_state(saved: dict, max_size: int) -> dict:
         padded._metadata = copy.deepcopy(rows._metadata)
         padded._metadata[""]["batch_size"] = torch.Size([max_size])
     for key, t in rows.items():
-        padded[key] = full = t.new_zeros((max_size, *t.shape[1:]))
+        padded[key] = full = torch.zeros((max_size, *t.shape[1:]), dtype=t.dtype, device=device or t.device)
         full[:n] = t
     return {**state, "_storage": {**storage, "_storage": padded}}
 

@@ -28,7 +28,6 @@ import math
 from collections.abc import Callable, Mapping
 from typing import Any
 
-import torch
 from torchrl.collectors import AsyncCollector, BaseCollector, Collector, MultiAsyncCollector, MultiSyncCollector
 from torchrl.envs import EnvBase, EnvCreator
 from torchrl.envs.utils import ExplorationType
@@ -112,25 +111,16 @@ def make_collector(
     init_random_frames: int,
     workers: int = 1,
     seed: int = 0,
-    policy_device: torch.device | None = None,
 ) -> BaseCollector:
     """The collector of ``mode`` for ``total_frames`` frames (rounded up to whole batches).
 
     ``init_random_frames`` counts frames of the whole run: the multi modes split it among their workers.
-    ``policy_device`` (in-process collection): the collector acts with its own copy of the policy there (torchrl
-    copies it when the policy's weights live elsewhere, as a GPU learner's do) and stores the batches there;
-    ``update_policy_weights_()`` refreshes the copy.
     """
     total = int(math.ceil(total_frames / frames_per_batch) * frames_per_batch)
     common = {"frames_per_batch": frames_per_batch, "total_frames": total,
               "exploration_type": ExplorationType.RANDOM}
     if mode == "sync":
-        if policy_device is not None:
-            common.update(policy_device=policy_device, env_device=policy_device, storing_device=policy_device)
         return Collector(train_env, policy, init_random_frames=init_random_frames, **common)
-    if policy_device is not None:
-        raise ConfigError(f"train.collector={mode} acts with the learner's own weights; a learner off the CPU "
-                          "collects with train.collector=sync")
     if env_factory is None:
         raise ConfigError(f"train.collector={mode} needs a training env factory; this phase (curriculum stage or "
                           "warm-up) builds its env itself: set train.collector=sync")

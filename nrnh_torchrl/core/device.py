@@ -1,9 +1,9 @@
 """Where the learner runs: ``device=cpu | cuda | cuda:N | auto``.
 
 The envs always step on the CPU (PyBullet). On a GPU device the networks, losses, optimiser states and the replay
-buffer live on the GPU, and so does replay sampling; the collector acts with a CPU copy of the policy that TorchRL's
-collector keeps (``policy_device=cpu``) and refreshes with ``update_policy_weights_()`` after every batch, so a
-decision costs no host-device round trip. Checkpoints load onto whatever device the resumed run uses.
+buffer live on the GPU, and so does replay sampling; the collector acts with a twin of the policy built on the CPU
+(its specs and action bounds too), which ``update_policy_weights_(<learner weights>)`` refreshes after every batch,
+so a decision costs no host-device round trip. Checkpoints load onto the device the resuming command names.
 """
 
 from __future__ import annotations

@@ -28,6 +28,7 @@ from torchrl.envs import EnvBase
 from tqdm import tqdm
 
 from nrnh_torchrl.algorithms.base import AlgorithmParts
+from nrnh_torchrl.algorithms.registry import build_algorithm
 from nrnh_torchrl.core.checkpoint import (
     CheckpointManager,
     check_disk_room,
@@ -36,7 +37,15 @@ from nrnh_torchrl.core.checkpoint import (
 )
 from nrnh_torchrl.core.collectors import collector_mode, collector_workers, make_collector
 from nrnh_torchrl.core.device import CPU, module_device
-from nrnh_torchrl.core.envs import OBS_KEY, RAW_OBS_KEY, copy_obs_stats, gym_envs, obs_normalizer, raw_replay
+from nrnh_torchrl.core.envs import (
+    OBS_KEY,
+    RAW_OBS_KEY,
+    UnbatchedView,
+    copy_obs_stats,
+    gym_envs,
+    obs_normalizer,
+    raw_replay,
+)
 from nrnh_torchrl.core.errors import CheckpointError, ConfigError
 from nrnh_torchrl.core.learner import Learner
 from nrnh_torchrl.core.lr_schedule import LRSchedule
@@ -112,11 +121,12 @@ def load_replay(replay: TensorDictReplayBuffer, compact: dict) -> None:
     torchrl assigns the loaded tensors to an empty storage as they are (on the CPU, where checkpoints load), so a
     buffer on another device gets them moved there.
     """
-    replay.load_state_dict(expand_replay_state(compact, replay.storage.max_size))
     storage = replay.storage
     device = getattr(storage, "device", None)
-    if storage._storage is not None and device is not None and torch.device(device) != storage._storage.device:
-        storage._storage = storage._storage.to(device)
+    device = None if device is None else torch.device(device)
+    replay.load_state_dict(expand_replay_state(compact, storage.max_size, device))
+    if storage._storage is not None and device is not None and device != storage._storage.device:
+        storage._storage = storage._storage.to(device)  # a full (not compacted) state, as torchrl saved it
 
 
 def uniform_sampler(replay: TensorDictReplayBuffer) -> Callable[[], TensorDictBase]:
@@ -164,8 +174,9 @@ def normalizing_sampler(sample: Callable[[], TensorDictBase], env: EnvBase) -> C
     def normalized() -> TensorDictBase:
         batch = sample()
         loc, scale = loc_scale(norm, OBS_KEY)
-        if batch.device is not None and batch.device != loc.device:  # a GPU learner's batch, CPU env statistics
-            loc, scale = loc.to(batch.device), scale.to(batch.device)
+        device = batch[OBS_KEY].device
+        if device != loc.device:  # a GPU learner's batch, the CPU env's statistics
+            loc, scale = loc.to(device), scale.to(device)
         batch[OBS_KEY] = (batch[OBS_KEY] - loc) / scale
         batch["next", OBS_KEY] = (batch["next", OBS_KEY] - loc) / scale
         return batch
@@ -202,6 +213,14 @@ class OffPolicyPhase:
         algo = cfg["algo"]
         # the learner's device: where the algorithm was built (nrnh_torchrl/core/device.py); the envs stay on the CPU
         self.device = module_device(parts.loss)
+        # the policy the collector acts with: the learner's own on the CPU; for a GPU learner a twin built on the CPU
+        # (specs, bounds and all), given the learner's weights after every batch
+        self.acting_policy = parts.explore_policy
+        self._learner_weights = None
+        if self.device.type != "cpu":
+            self.acting_policy = build_algorithm(algo, UnbatchedView(train_env)).explore_policy
+            self._learner_weights = TensorDict.from_module(parts.explore_policy)
+            TensorDict.from_module(self.acting_policy).data.update_(self._learner_weights.data)
         self.replay = replay if replay is not None else make_replay(algo, self.device)
         # called after each periodic evaluation with (eval history, frames); True ends training early
         self.stop_fn = stop_fn
@@ -422,17 +441,14 @@ class OffPolicyPhase:
             mode,
             train_env=self.train_env,
             env_factory=self.env_factory,
-            policy=self.parts.explore_policy,
+            policy=self.acting_policy,
             frames_per_batch=fpb,
             total_frames=remaining,
             init_random_frames=init_random,
             workers=collector_workers(tr, mode),
             # a resumed run's workers draw fresh episodes, not those the run began with
             seed=int(self.cfg["seed"]) + p.frames,
-            # a GPU learner: the collector acts with its own CPU copy of the policy, refreshed after each batch
-            policy_device=None if self.device.type == "cpu" else CPU,
         )
-        refresh_weights = mode != "sync" or self.device.type != "cpu"
         batches = iter(collector)
         every_eval, every_ckpt = int(ev["every_frames"]), int(tr["checkpoint_every_frames"])
         every_log = int(self.cfg["logger"].get("log_every_frames", 1000))
@@ -461,7 +477,9 @@ class OffPolicyPhase:
                         last_losses = reported or last_losses
                 if self.parts.on_batch is not None:
                     self.parts.on_batch(p.frames)
-                if refresh_weights:  # the next batches are collected with the weights just learnt
+                if self._learner_weights is not None:  # the CPU twin takes the GPU learner's weights
+                    collector.update_policy_weights_(self._learner_weights)
+                elif mode != "sync":  # the workers collect the next batches with the weights just learnt
                     collector.update_policy_weights_()
                 if p.frames >= next_log:
                     next_log += every_log

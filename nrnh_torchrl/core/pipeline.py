@@ -20,11 +20,12 @@ log = logging.getLogger(__name__)
 
 
 def _warn_ignored_overrides() -> None:
-    """A resumed run uses its checkpoint's config: say which command-line overrides that leaves unused."""
+    """A resumed run uses its checkpoint's config (but learns on the ``device`` its command names): say which
+    command-line overrides that leaves unused."""
     try:
         from hydra.core.hydra_config import HydraConfig
 
-        task = [o for o in HydraConfig.get().overrides.task if not o.startswith("resume=")]
+        task = [o for o in HydraConfig.get().overrides.task if not o.startswith(("resume=", "device="))]
     except ValueError:
         return
     if task:
@@ -38,6 +39,7 @@ def run(cfg: DictConfig, run_dir: Path | None = None) -> dict:
         run_dir, ckpt_path, state = resolve_resume(cfg.resume)
         plain = dict(state["config"])
         plain["resume"] = str(cfg.resume)
+        plain["device"] = cfg.get("device", "cpu")  # where this process learns (a machine's, not the run's)
         resume = {"path": ckpt_path, "state": state}
         _warn_ignored_overrides()
         log.info("resuming %s from %s (%d frames)", run_dir, ckpt_path, state["progress"]["frames"])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import random
 
 import numpy as np
@@ -28,5 +29,11 @@ def set_rng_state(state: dict) -> None:
     np.random.set_state(state["numpy"])
     torch.set_rng_state(state["torch"])
     cuda = state.get("cuda")
-    if cuda is not None and torch.cuda.is_available() and len(cuda) == torch.cuda.device_count():
+    if cuda is None or not torch.cuda.is_available():
+        return
+    if len(cuda) == torch.cuda.device_count():
         torch.cuda.set_rng_state_all(cuda)
+    else:
+        logging.getLogger(__name__).warning(
+            "the checkpoint holds the random streams of %d CUDA devices and this machine has %d: the GPU streams "
+            "start from the seed instead", len(cuda), torch.cuda.device_count())

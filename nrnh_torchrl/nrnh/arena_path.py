@@ -22,16 +22,21 @@ def agent_path(state: Mapping, cnn2: Path | None, seed: int, max_steps: int = 10
     """One deterministic episode of the agent from ``seed``: poses (x, y, θ) from the start, the blocks (centre,
     half-extents), the target and the arena size, and whether the target was found."""
     with saved_agent(state, cnn2, seed) as (env, policy):
+        car = gym_unwrapped(env)
+        blocks = []
+
         def play(e: object) -> object:
-            return e.rollout(max_steps, policy=policy, break_when_any_done=True, auto_cast_to_device=False)
+            start = e.reset()
+            blocks.extend(car.blocks)  # where the episode's blocks stand at its start
+            return e.rollout(max_steps, policy=policy, break_when_any_done=True, auto_reset=False, tensordict=start,
+                             auto_cast_to_device=False)
 
         td = map_episodes(env, 1, seed, play)[0]
-        car = gym_unwrapped(env)
         poses = torch.cat([td["pose"][:1], td["next", "pose"]]).numpy()
         return {
             "poses": poses[:, :3].tolist(),
             "actions": [car.action_name(int(i)) for i in td["next", "action_index"].reshape(-1).tolist()],
-            "blocks": [{"center": list(b.center), "half": list(b.half)} for b in car.blocks],
+            "blocks": [{"center": list(b.center), "half": list(b.half)} for b in blocks],
             "target": td["next", "target_position"][-1].tolist(),
             "arena_size": float(car.layout.arena_size),
             "found": bool(td["next", "success"][-1]),

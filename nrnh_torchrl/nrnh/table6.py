@@ -129,6 +129,10 @@ def _check(job: Mapping) -> None:
                 or fig["method"] not in job["arenas"][fig["arena"]]["methods"]):
         raise ConfigError(f"nrnh_table6.path_figure names arena {fig['arena']!r} / method {fig['method']!r}, which "
                           "the job does not run; allowed: an arena of nrnh_table6.arenas and one of its methods")
+    if fig and job["methods"][fig["method"]]["algo"] != "nrnh":
+        raise ConfigError(f"nrnh_table6.path_figure.method={fig['method']!r} trains algo="
+                          f"{job['methods'][fig['method']]['algo']!r}; the path is drawn for a tri-fold agent: "
+                          "allowed: a method with algo nrnh")
     if int(job["workers"]) < 1:
         raise ConfigError(f"nrnh_table6.workers={job['workers']!r} is invalid; expected an integer >= 1")
 
@@ -180,7 +184,9 @@ def nrnh_table6_job(cfg: DictConfig) -> dict:
     failed = [r for r, c in codes.items() if c != 0]
     wall = time.perf_counter() - t0
     report = write_report(out, job, runs + arena_runs, commands, wall, cnn2_dir)
-    if job.get("path_figure") and not failed:
+    fig = job.get("path_figure")
+    if fig and codes.get((fig["method"], job["arenas"][fig["arena"]]["env"], job["seeds"][0],
+                          arena_group(fig["arena"]))) == 0:
         report["path_figure"] = str(draw_path_figure(out, job, cnn2_dir))
     if failed:
         raise RuntimeError(f"nrnh_table6: {len(failed)} runs failed (see their stdout.log): {failed}")

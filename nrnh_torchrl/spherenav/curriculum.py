@@ -321,6 +321,7 @@ def curriculum_job(cfg: DictConfig) -> dict:
             raise CheckpointError(f"resume={run_dir}: no {STATE_FILE} (not a curriculum run folder)")
         state = json.loads((run_dir / STATE_FILE).read_text())
         plain = state["config"]
+        plain["device"] = cfg.get("device", "cpu")  # where this process learns (a machine's, not the run's)
     else:
         run_dir = hydra_run_dir()
         plain = OmegaConf.to_container(cfg, resolve=True)

@@ -58,6 +58,10 @@ def paired_table(with_dirs: Sequence[Path], without_dirs: Sequence[Path], refere
             raise ConfigError(f"{with_dirs[k]} and {without_dirs[k]} are agents of different envs "
                               f"({a.get('trained_env')} against {b.get('trained_env')}); the suite runs each on its "
                               "own env, so they met different episodes")
+        if a.get("agent_seed") != b.get("agent_seed"):
+            raise ConfigError(f"{with_dirs[k]} and {without_dirs[k]} are agents of training seeds "
+                              f"{a.get('agent_seed')} and {b.get('agent_seed')}; give --with and --without in the "
+                              "same seed order")
     arms = {arm: [_configs(r) for r in runs] for arm, runs in results.items()}
     order = list(arms["with"][0])
     ids = [i for i in order if all(i in c for runs in arms.values() for c in runs)]
@@ -113,11 +117,13 @@ def claims(rows: Sequence[Mapping], reference: str, combined: str) -> list[str]:
 
 def markdown(rows: Sequence[Mapping], with_dirs: Sequence[Path], without_dirs: Sequence[Path], reference: str,
              combined: str) -> str:
-    header = ["Config", "Axis", "Value", "SR with [95 % CI]", "SR without [95 % CI]", "retention with",
-              "retention without", "solved only with", "solved only without", "exact McNemar p"]
+    header = ["Config", "Axis", "Value", "SR with [95 % CI]", "per seed", "SR without [95 % CI]", "per seed",
+              "retention with", "retention without", "solved only with", "solved only without", "exact McNemar p"]
     body = [[r["id"], r["axis"] or "", "" if r["value"] is None else fmt(r["value"], 2),
              f"{fmt(r['with_sr'], 3)} [{r['with_lo']:.3f}, {r['with_hi']:.3f}]",
+             " / ".join(fmt(x, 2) for x in r["with_per_seed"]),
              f"{fmt(r['without_sr'], 3)} [{r['without_lo']:.3f}, {r['without_hi']:.3f}]",
+             " / ".join(fmt(x, 2) for x in r["without_per_seed"]),
              fmt(r["with_retention"], 3), fmt(r["without_retention"], 3), r["only_with"], r["only_without"],
              p_text(r["p"])] for r in rows]
     n_seeds = len(with_dirs)
@@ -125,7 +131,9 @@ def markdown(rows: Sequence[Mapping], with_dirs: Sequence[Path], without_dirs: S
         "# Trained with and without domain randomisation, on the robustness suite", "",
         f"{n_seeds} training seeds per arm; success pooled over seeds ({rows[0]['with_n']} episodes per arm and "
         f"configuration), retention = success / the arm's own success on {reference}; the discordant episodes are "
-        "summed over seeds (the two agents of a seed meet the same episodes).", "",
+        "summed over seeds (the two agents of a seed meet the same episodes). Every seed meets the same episodes, "
+        "so the pooled intervals and p-values treat as independent what is partly shared between seeds: they are "
+        "narrower than a seed-level analysis would give; the per-seed columns show the spread.", "",
         "With randomisation: " + ", ".join(f"`{Path(d).name}`" for d in with_dirs) + ". Without: "
         + ", ".join(f"`{Path(d).name}`" for d in without_dirs) + ".", "",
         *md_table(header, body), "", *claims(rows, reference, combined), "",

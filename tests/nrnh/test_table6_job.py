@@ -91,6 +91,10 @@ def test_the_arenas_preset_transfers_the_arena_a_agent_and_checks_its_names(tmp_
     job = _arenas_job(["nrnh_table6.path_figure.arena=d"])
     with pytest.raises(ConfigError, match=r"path_figure names arena 'd' / method 'NRNH-AR-a', which the job does not"):
         _check(job)
+    job = _arenas_job(["nrnh_table6.path_figure.method=DQN"])
+    with pytest.raises(ConfigError, match=r"path_figure.method='DQN' trains algo='dqn'; the path is drawn for a "
+                                          r"tri-fold agent: allowed: a method with algo nrnh"):
+        _check(job)
 
 
 def test_the_arenas_job_runs_transfer_and_baselines_and_draws_the_path(tmp_path):

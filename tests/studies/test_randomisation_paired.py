@@ -13,22 +13,23 @@ from nrnh_torchrl.studies.randomisation_paired import main, paired_table, report
 NAMES = {"s": "success", "c": "collision", "t": "timeout"}
 
 
-def _suite(folder, outcomes_by_config, env="spherenav_stage5", seed=99):
+def _suite(folder, outcomes_by_config, env="spherenav_stage5", seed=99, agent_seed=1):
     """An evaluate.py suite=robustness folder whose configurations had these episode outcomes."""
     folder.mkdir(parents=True)
     configs = [{"id": cid, "axis": "combined" if cid == "RB-HW" else "lidar_noise", "value": None, "seed": seed,
                 "n": len(o), "success_rate": o.count("s") / len(o),
                 "episodes": [{"index": i, "outcome": NAMES[x]} for i, x in enumerate(o)]}
                for cid, o in outcomes_by_config.items()]
-    (folder / "results.json").write_text(json.dumps({"trained_env": env, "configurations": configs}))
+    (folder / "results.json").write_text(json.dumps({"trained_env": env, "agent_seed": agent_seed,
+                                                     "configurations": configs}))
     return folder
 
 
 def test_pooled_success_retention_and_paired_counts(tmp_path):
     w = [_suite(tmp_path / "with_s1", {"RB-LN-0.00": "ssss", "RB-HW": "ssst"}),
-         _suite(tmp_path / "with_s2", {"RB-LN-0.00": "ssst", "RB-HW": "ssts"})]
+         _suite(tmp_path / "with_s2", {"RB-LN-0.00": "ssst", "RB-HW": "ssts"}, agent_seed=2)]
     wo = [_suite(tmp_path / "plain_s1", {"RB-LN-0.00": "ssss", "RB-HW": "sctt"}),
-          _suite(tmp_path / "plain_s2", {"RB-LN-0.00": "sscs", "RB-HW": "tsct"})]
+          _suite(tmp_path / "plain_s2", {"RB-LN-0.00": "sscs", "RB-HW": "tsct"}, agent_seed=2)]
     rows = {r["id"]: r for r in paired_table(w, wo, "RB-LN-0.00")}
     hw = rows["RB-HW"]
     assert (hw["with_successes"], hw["with_n"], hw["without_successes"]) == (6, 8, 2)
@@ -42,6 +43,7 @@ def test_pooled_success_retention_and_paired_counts(tmp_path):
     md = paths["markdown"].read_text()
     assert "keep 0.857 of their unperturbed success on RB-HW (target ≥ 0.9): **not met**" in md
     assert "they fall **further**" in md and "**inside** that interval" in md
+    assert "| RB-HW | combined |  | 0.750 [0.409, 0.929] | 0.75 / 0.75 | 0.250 [" in md
     with open(paths["csv"]) as fh:
         assert [r["id"] for r in csv.DictReader(fh)] == ["RB-LN-0.00", "RB-HW"]
 
@@ -53,6 +55,8 @@ def test_agents_that_met_other_episodes_are_refused(tmp_path):
     with pytest.raises(ConfigError, match=r"agents of different envs \(spherenav_stage5 against spherenav_stage4\)"):
         paired_table(w, [_suite(tmp_path / "c", {"RB-LN-0.00": "ss", "RB-HW": "ss"}, env="spherenav_stage4")],
                      "RB-LN-0.00")
+    with pytest.raises(ConfigError, match=r"agents of training seeds 1 and 2; give --with and --without in the same"):
+        paired_table(w, [_suite(tmp_path / "d", {"RB-LN-0.00": "ss", "RB-HW": "ss"}, agent_seed=2)], "RB-LN-0.00")
     with pytest.raises(ConfigError, match=r"--with has 1 folders and --without 2"):
         paired_table(w, [tmp_path / "b", tmp_path / "c"], "RB-LN-0.00")
 
