@@ -9,9 +9,9 @@ configuration (``same_episodes``), so the two agents of a seed meet the same epi
 report gives each arm's success pooled over seeds (Wilson interval), its retention (success over the arm's own
 success on the unperturbed ``--reference`` configuration), and the episodes only one arm solved, summed over seeds,
 with the exact McNemar p. Below the table it checks the three claims of the comparison on the ``--combined``
-configuration: the randomised agents keep at least 0.9 of their unperturbed success, the others keep less, and
-the randomised agents' unperturbed success lies inside the others' interval. Writes
-``randomisation_paired.md`` / ``.csv``.
+configuration: the randomised agents keep at least 0.9 of their unperturbed success, the others keep less (with a
+drop measured on their own episodes, paired against the reference), and the randomised agents' unperturbed success
+lies inside the others' interval. Writes ``randomisation_paired.md`` / ``.csv``.
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.stats import mcnemar_exact
 
 RETENTION_TARGET = 0.9
+ALPHA = 0.05  # a drop counts as measured below this exact McNemar p
 
 
 def load_results(folder: Path) -> dict:
@@ -82,6 +83,10 @@ def paired_table(with_dirs: Sequence[Path], without_dirs: Sequence[Path], refere
             row.update({f"{arm}_successes": k, f"{arm}_n": n, f"{arm}_sr": k / n, f"{arm}_lo": lo, f"{arm}_hi": hi,
                         f"{arm}_retention": (k / n) / (ref[arm][0] / ref[arm][1]) if ref[arm][0] else None,
                         f"{arm}_per_seed": [c[cid]["success_rate"] for c in runs]})
+            # the arm's own agents on this configuration against the reference, episode by episode
+            drops = [paired_counts(_successes(c[reference]), _successes(c[cid])) for c in runs]
+            lost, gained = sum(d["only_a"] for d in drops), sum(d["only_b"] for d in drops)
+            row.update({f"{arm}_lost": lost, f"{arm}_gained": gained, f"{arm}_drop_p": mcnemar_exact(lost, gained)})
         pairs = [paired_counts(_successes(a[cid]), _successes(b[cid]))
                  for a, b in zip(arms["with"], arms["without"], strict=True)]
         only_with, only_without = sum(p["only_a"] for p in pairs), sum(p["only_b"] for p in pairs)
@@ -99,14 +104,19 @@ def claims(rows: Sequence[Mapping], reference: str, combined: str) -> list[str]:
     c, r = by_id[combined], by_id[reference]
     keep = c["with_retention"]
     falls = c["without_retention"]
+    # "falls further": the unrandomised agents lose success on the combined configuration, measurably (their own
+    # episodes against the reference, exact McNemar p < ALPHA), and keep less of it than the randomised ones
+    drop_shown = c["without_lost"] > c["without_gained"] and c["without_drop_p"] < ALPHA
+    further = keep is not None and falls is not None and falls < keep and drop_shown
     inside = r["without_lo"] <= r["with_sr"] <= r["without_hi"]
     return [
         f"- Randomised agents keep {fmt(keep, 3)} of their unperturbed success on {combined} (target ≥ "
         f"{RETENTION_TARGET}): **{'met' if keep is not None and keep >= RETENTION_TARGET else 'not met'}**.",
-        f"- The agents trained without it keep {fmt(falls, 3)}: they fall "
-        f"**{'further' if keep is not None and falls is not None and falls < keep else 'no further'}** "
-        f"(paired over seeds on {combined}: {c['only_with']} episodes solved only with randomisation, "
-        f"{c['only_without']} only without, exact McNemar p {p_text(c['p'])}).",
+        f"- The agents trained without it keep {fmt(falls, 3)} (their own episodes, {reference} against "
+        f"{combined}: {c['without_lost']} lost, {c['without_gained']} gained, exact McNemar p "
+        f"{p_text(c['without_drop_p'])}): they fall **{'further' if further else 'no further'}** "
+        f"(between the arms on {combined}: {c['only_with']} episodes solved only with randomisation, "
+        f"{c['only_without']} only without, p {p_text(c['p'])}).",
         f"- Unperturbed ({reference}): randomised {fmt(r['with_sr'], 3)} against "
         f"{fmt(r['without_sr'], 3)} [{r['without_lo']:.3f}, {r['without_hi']:.3f}] without: "
         f"**{'inside' if inside else 'outside'}** that interval "

@@ -42,10 +42,24 @@ def test_pooled_success_retention_and_paired_counts(tmp_path):
     paths = report(w, wo, out=tmp_path / "out")
     md = paths["markdown"].read_text()
     assert "keep 0.857 of their unperturbed success on RB-HW (target ≥ 0.9): **not met**" in md
-    assert "they fall **further**" in md and "**inside** that interval" in md
+    # the unrandomised agents lose 5 episodes and gain none against their own reference: p = 2 / 2**5 = 0.0625,
+    # too few to call it a measured drop
+    assert (hw["without_lost"], hw["without_gained"]) == (5, 0)
+    assert "5 lost, 0 gained, exact McNemar p 0.062): they fall **no further**" in md
+    assert "**inside** that interval" in md
     assert "| RB-HW | combined |  | 0.750 [0.409, 0.929] | 0.75 / 0.75 | 0.250 [" in md
     with open(paths["csv"]) as fh:
         assert [r["id"] for r in csv.DictReader(fh)] == ["RB-LN-0.00", "RB-HW"]
+
+
+def test_falling_further_needs_a_measured_drop_of_the_unrandomised_agents(tmp_path):
+    w = [_suite(tmp_path / "with", {"RB-LN-0.00": "ssssssssst", "RB-HW": "sssssssstt"})]
+    wo = [_suite(tmp_path / "plain", {"RB-LN-0.00": "ssssssssst", "RB-HW": "sssttttttt"})]
+    md = report(w, wo, out=tmp_path / "out")["markdown"].read_text()
+    # 6 lost, 0 gained: p = 2 / 2**6 < 0.05, and they keep 3/9 against the randomised agents' 8/9
+    assert "keep 0.333 (their own episodes, RB-LN-0.00 against RB-HW: 6 lost, 0 gained, exact McNemar p 0.031): " \
+           "they fall **further**" in md
+    assert "keep 0.889 of their unperturbed success on RB-HW (target ≥ 0.9): **not met**" in md
 
 
 def test_agents_that_met_other_episodes_are_refused(tmp_path):
