@@ -166,6 +166,27 @@ class Curriculum:
         self.state = state or {"config": plain, "stages": {}, "total_frames": 0, "gate_log": []}
         self.gate_log = GateLog(run_dir, self.state["gate_log"])
 
+    def _in_run(self, path: Path) -> str:
+        """``path`` as the state file records it: relative to the run folder when inside it, so a run folder that
+        moves (to another disk or machine) still resumes."""
+        try:
+            return Path(path).resolve().relative_to(self.run_dir.resolve()).as_posix()
+        except ValueError:
+            return str(path)
+
+    def _finished_checkpoint(self, stage: str, recorded: str) -> Path:
+        """The checkpoint a finished stage hands over: the recorded path (relative to the run folder, or absolute
+        from an older state file), else the file of that name in the stage's own checkpoint folder here."""
+        path = Path(recorded)
+        path = path if path.is_absolute() else self.run_dir / path
+        if not path.is_file():
+            moved = self.run_dir / stage / "checkpoints" / path.name
+            if not moved.is_file():
+                raise CheckpointError(f"resume={self.run_dir}: {stage} finished with checkpoint {recorded}, which is "
+                                      f"neither there nor at {moved}")
+            path = moved
+        return path
+
     def _save_state(self) -> None:
         self.state["gate_log"] = self.gate_log.rows
         _write_json(self.run_dir / STATE_FILE, self.state)
@@ -185,7 +206,7 @@ class Curriculum:
             for k, stage in enumerate(order):
                 done = self.state["stages"].get(stage)
                 if done is not None and done.get("finished"):
-                    handed_over = Path(done["checkpoint"])
+                    handed_over = self._finished_checkpoint(stage, done["checkpoint"])
                     continue
                 if handed_over is not None:
                     # the agent, its statistics (and, with train.save_replay_buffer, its replay) of the last
@@ -201,7 +222,7 @@ class Curriculum:
                 self.state["stages"][stage] = {
                     "finished": True, "frames": phase.progress.frames, "episodes": phase.progress.episodes,
                     "decision": decision.decision,
-                    "reason": decision.reason, "eval": last, "checkpoint": str(ckpt),
+                    "reason": decision.reason, "eval": last, "checkpoint": self._in_run(ckpt),
                     "wall_time_s": result["wall_time_s"],
                 }
                 self._save_state()

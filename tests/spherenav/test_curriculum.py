@@ -152,6 +152,35 @@ def test_resume_mid_stage(tmp_path, monkeypatch):
     assert resumed["stages"]["stage2"]["frames"] == 800
 
 
+def test_a_moved_run_folder_resumes(tmp_path, monkeypatch, stage_probe):
+    first = tmp_path / "first"
+    full = run_curriculum(first, [], monkeypatch)
+    state = json.loads((first / STATE_FILE).read_text())
+    # the state file names each finished stage's checkpoint inside the run folder
+    assert state["stages"]["stage1"]["checkpoint"] == "stage1/checkpoints/ckpt_0000000500.pt"
+    # an older state file named it by its absolute path, on a machine the folder has since left
+    state["stages"]["stage1"]["checkpoint"] = "/elsewhere/run/stage1/checkpoints/ckpt_0000000500.pt"
+    del state["stages"]["stage2"]
+    state["total_frames"] = 500
+    (first / STATE_FILE).write_text(json.dumps(state))
+    for path in (first / "stage2" / "checkpoints").glob("ckpt_*.pt"):
+        path.unlink()
+    moved = tmp_path / "moved"
+    first.rename(moved)
+    s1_end = stage_probe[0]["end"]
+    stage_probe.clear()
+    resumed = curriculum_job(compose_cfg([f"resume={moved}"]))
+    (s2,) = stage_probe
+    assert all(torch.equal(a, b) for a, b in zip(s1_end["actor"], s2["start"]["actor"], strict=True))
+    assert resumed["frames"] == full["frames"]
+    (moved / "stage1" / "checkpoints" / "ckpt_0000000500.pt").unlink()
+    state = json.loads((moved / STATE_FILE).read_text())
+    del state["stages"]["stage2"]
+    (moved / STATE_FILE).write_text(json.dumps(state))
+    with pytest.raises(CheckpointError, match="stage1 finished with checkpoint /elsewhere/run/stage1/"):
+        curriculum_job(compose_cfg([f"resume={moved}"]))
+
+
 def test_resume_between_stages_carries_the_saved_replay(tmp_path, monkeypatch, stage_probe):
     run_curriculum(tmp_path, ["train.save_replay_buffer=true"], monkeypatch)
     state = json.loads((tmp_path / STATE_FILE).read_text())
