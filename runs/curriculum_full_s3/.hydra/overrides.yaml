@@ -1,0 +1,3 @@
+- +experiment=curriculum_full
+- seed=3
+- logger=csv
