@@ -46,13 +46,16 @@ rows:
   n: 100
   command: python train.py +experiment=table9_legacy
   section: docs/results/spherenav.md#table-9
-- item: 'SphereNav Table 10: SAC, obstacle-free arena, SR'
+- item: 'SphereNav Table 10: final-reward SAC, obstacle-free arena, 20k frames, SR (seeds 1-3)'
   paper: 1.0
   paper_text: SR 100 %
-  source: null
-  note: no kept artefact; rerun python train.py env=spherenav_final
-  n: 50
-  command: python train.py env=spherenav_final
+  source:
+    file: table10/table10.md
+    format: md_table
+    table: 0
+    row: {Algorithm: SAC}
+    column: SR pooled [95 % Wilson]
+  command: python -m nrnh_torchrl.spherenav.table10 outputs/table10 --workers 1
   section: docs/results/spherenav.md#obstacle-free-arena
 - item: 'SphereNav Table 11: SAC, controlled static scene, SR (seeds 1, 2)'
   paper: 1.0

@@ -12,13 +12,40 @@ rows:
     command: "python train.py +experiment=table9_legacy"
     section: "#table-9"
 
-  - item: "Table 10, SAC in the obstacle-free arena (§3.2.3): SR"
+  - item: "Table 10, refined safety-aware DDPG, 50k frames: SR (seeds 1-3)"
+    paper: 0.505
+    paper_text: "SR 50.5 %, CR 100 %"
+    source:
+      file: table10/table10.md
+      format: md_table
+      table: 0
+      row: {Algorithm: "DDPG"}
+      column: "SR pooled [95 % Wilson]"
+    command: "python -m nrnh_torchrl.spherenav.table10 outputs/table10 --workers 1  # after the runs of #obstacle-free-arena"
+    section: "#obstacle-free-arena"
+
+  - item: "Table 10, final reward, TD3, 20k frames: SR (seeds 1-3)"
     paper: 1.0
-    paper_text: "SR 100 %"
-    source: null
-    note: "no kept artefact; rerun python train.py env=spherenav_final"
-    n: 50
-    command: "python train.py env=spherenav_final"
+    paper_text: "SR 100 %, CR 0 %"
+    source:
+      file: table10/table10.md
+      format: md_table
+      table: 0
+      row: {Algorithm: "TD3"}
+      column: "SR pooled [95 % Wilson]"
+    command: "python -m nrnh_torchrl.spherenav.table10 outputs/table10 --workers 1  # after the runs of #obstacle-free-arena"
+    section: "#obstacle-free-arena"
+
+  - item: "Table 10, final reward, SAC, 20k frames: SR (seeds 1-3)"
+    paper: 1.0
+    paper_text: "SR 100 %, CR 0 %"
+    source:
+      file: table10/table10.md
+      format: md_table
+      table: 0
+      row: {Algorithm: "SAC"}
+      column: "SR pooled [95 % Wilson]"
+    command: "python -m nrnh_torchrl.spherenav.table10 outputs/table10 --workers 1  # after the runs of #obstacle-free-arena"
     section: "#obstacle-free-arena"
 
   - item: "Table 11, SAC on the controlled static scene: SR (seeds 1, 2)"
