@@ -5,7 +5,9 @@ only a fair learning task if a policy of C_c can find the target within ``max_st
 ``reactive_right`` rules (drive ahead while free; when blocked turn towards a free side, the named one when both
 are, back off when boxed in) are the ceiling a memoryless agent of C_c can be expected to reach;
 ``safe_random`` is what SSL pre-training does; ``random`` (uniform over the four actions) is where exploration
-from scratch starts. ``python -m envs.car.scripted car_static_a`` prints each with Wilson intervals.
+from scratch starts. ``left_first`` turns left when there is no previous action and follows ``reactive_right``
+after: a policy of C_c and the one-hot last action the agents observe, which the pocket arena needs.
+``python -m envs.car.scripted car_static_a`` prints each with Wilson intervals.
 """
 
 from __future__ import annotations
@@ -26,7 +28,7 @@ from envs.sim.wilson import Z95, wilson_interval
 REACTIVE = {0: "forward", 1: "left", 2: "left", 3: "right", 4: "back"}
 # SSL's real actions (conf/pipeline/trifold.yaml, pipeline.ssl.safe_actions): one drawn at random per step.
 SAFE = {0: ("forward",), 1: ("left", "right"), 2: ("left",), 3: ("right",), 4: ("back",)}
-POLICIES = ("reactive_left", "reactive_right", "safe_random", "random")
+POLICIES = ("reactive_left", "reactive_right", "safe_random", "random", "left_first")
 
 Policy = Callable[[dict, np.random.Generator], str]
 
@@ -53,10 +55,15 @@ def uniform(info: dict, rng: np.random.Generator) -> str:
     return ("forward", "left", "right", "back")[int(rng.integers(4))]
 
 
+def left_first(info: dict, rng: np.random.Generator) -> str:
+    """Turn left at the start of an episode (no previous action), then :func:`reactive_right`."""
+    return "left" if int(info["action_index"]) < 0 else reactive_right(info, rng)
+
+
 def policy(name: str) -> Policy:
     """The scripted policy ``name``; ValueError naming the allowed ones otherwise."""
     table = {"reactive_left": reactive_left, "reactive_right": reactive_right, "safe_random": safe_random,
-             "random": uniform}
+             "random": uniform, "left_first": left_first}
     if name not in table:
         raise ValueError(f"scripted policy {name!r} is not known; allowed: {', '.join(POLICIES)}")
     return table[name]

@@ -18,3 +18,10 @@ def test_ceiling_interval_and_unknown_policy():
     assert lo == 0.0 and hi == pytest.approx(0.2775, abs=1e-3)
     with pytest.raises(ValueError, match="'greedy' is not known; allowed: reactive_left, reactive_right"):
         policy("greedy")
+
+
+def test_the_pocket_traps_the_memoryless_rule_but_not_a_policy_of_its_last_action():
+    for name in ("reactive_left", "reactive_right", "safe_random"):
+        assert run_scripted(name, "car_pocket", episodes=3, seed=3).successes == 0, name
+    found = run_scripted("left_first", "car_pocket", episodes=3, seed=3)
+    assert found.successes == 3 and found.mean_steps_to_success < 12
