@@ -345,7 +345,7 @@ rows:
     command: "python train.py +experiment=curriculum_full seed=3"
     section: "#curriculum-full"
 
-  - item: "Tables 7 / 16, zero-shot transfer of the stage-5 agent: mean SR over the 11 configurations (seeds 1-2 of 3)"
+  - item: "Tables 7 / 16, zero-shot transfer of the stage-5 agent: mean SR over the 11 configurations (seeds 1-3)"
     paper: 0.920
     paper_text: "0.920 (n = 200 each)"
     source:
@@ -353,7 +353,7 @@ rows:
       format: json
       key: "summary.mean"
     n: 200
-    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5 --out docs/generalisation episodes=200"
+    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5,zoo:curriculum_s3_stage5 --out docs/generalisation episodes=200"
     section: "#generalisation"
 
   - item: "Table 16, ZS-A1 (unseen 15 m arena), start region of the thesis's code (seed 1)"
@@ -380,6 +380,19 @@ rows:
       interval: [success_lo, success_hi]
       n_column: "n"
     command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s2_stage5 --out docs/generalisation episodes=200"
+    section: "#start-region"
+
+  - item: "Table 16, ZS-A1 (unseen 15 m arena), start region of the thesis's code (seed 3)"
+    paper: 0.52
+    paper_text: "0.520 (n = 200)"
+    source:
+      file: generalisation/zero_shot/curriculum_s3_stage5/results.csv
+      format: csv
+      row: {id: "ZS-A1"}
+      column: "success_rate"
+      interval: [success_lo, success_hi]
+      n_column: "n"
+    command: "python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s3_stage5 --out docs/generalisation episodes=200"
     section: "#start-region"
 
   - item: "Table 16, ZS-A1, start region of the thesis's text, x, y in [0.6, 1.5] m (seed 1)"
