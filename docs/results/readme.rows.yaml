@@ -96,7 +96,7 @@ rows:
   n: 800
   command: python -m nrnh_torchrl.spherenav.algo_selection outputs/multirun/<date>/<time>
   section: docs/results/spherenav.md#algo-static
-- item: 'SphereNav Table 16: zero-shot mean SR over the 11 configurations (seed 1 of 3)'
+- item: 'SphereNav Table 16: zero-shot mean SR over the 11 configurations (seeds 1-3)'
   paper: 0.920
   paper_text: zero-shot mean SR 0.920
   source:
@@ -104,7 +104,7 @@ rows:
     format: json
     key: summary.mean
   n: 200
-  command: python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5 --out docs/generalisation episodes=200
+  command: python -m nrnh_torchrl.spherenav.generalisation zero_shot --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5,zoo:curriculum_s3_stage5 --out docs/generalisation episodes=200
   section: docs/results/spherenav.md#generalisation
 - item: 'SphereNav Table 14: stage 1, `+experiment=stage1_best`, 4 seeds fresh'
   paper: 0.81

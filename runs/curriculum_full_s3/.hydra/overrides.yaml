@@ -1,3 +1,0 @@
-- +experiment=curriculum_full
-- seed=3
-- logger=csv
