@@ -408,7 +408,33 @@ rows:
     command: "python evaluate.py suite=zero_shot checkpoint=zoo:curriculum_s1_stage5 'only=[ZS-A1]' episodes=200 'env_params={start_high: 1.5}'"
     section: "#start-region"
 
-  - item: "Table 17, warm-up fine-tuning (WU-D/S/H): mean SR after, over the three configurations (seeds 1-2 of 3)"
+  - item: "Table 16, ZS-A1, start region of the thesis's text, x, y in [0.6, 1.5] m (seed 2)"
+    paper: 0.52
+    paper_text: "0.520 (n = 200)"
+    source:
+      file: generalisation/zs_a1_text_start_s2/results.csv
+      format: csv
+      row: {id: "ZS-A1"}
+      column: "success_rate"
+      interval: [success_lo, success_hi]
+      n_column: "n"
+    command: "python evaluate.py suite=zero_shot checkpoint=zoo:curriculum_s2_stage5 'only=[ZS-A1]' episodes=200 'env_params={start_high: 1.5}'"
+    section: "#start-region"
+
+  - item: "Table 16, ZS-A1, start region of the thesis's text, x, y in [0.6, 1.5] m (seed 3)"
+    paper: 0.52
+    paper_text: "0.520 (n = 200)"
+    source:
+      file: generalisation/zs_a1_text_start_s3/results.csv
+      format: csv
+      row: {id: "ZS-A1"}
+      column: "success_rate"
+      interval: [success_lo, success_hi]
+      n_column: "n"
+    command: "python evaluate.py suite=zero_shot checkpoint=zoo:curriculum_s3_stage5 'only=[ZS-A1]' episodes=200 'env_params={start_high: 1.5}'"
+    section: "#start-region"
+
+  - item: "Table 17, warm-up fine-tuning (WU-D/S/H): mean SR after, over the three configurations (seeds 1-3)"
     paper: 0.930
     paper_text: "0.930 (0.975 / 0.950 / 0.865, n = 100)"
     source:
@@ -416,10 +442,10 @@ rows:
       format: json
       key: "summary.after.mean"
     n: 200
-    command: "python -m nrnh_torchrl.spherenav.generalisation warm_up --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5 --out docs/generalisation episodes=200"
+    command: "python -m nrnh_torchrl.spherenav.generalisation warm_up --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5,zoo:curriculum_s3_stage5 --out docs/generalisation episodes=200"
     section: "#warm-up"
 
-  - item: "Tables 8 / 18, stress sweep: mean SR over the 24 configurations (seeds 1-2 of 3)"
+  - item: "Tables 8 / 18, stress sweep: mean SR over the 24 configurations (seeds 1-3)"
     paper: 0.903
     paper_text: "0.903 (§4.7, n = 50 each)"
     source:
@@ -427,5 +453,5 @@ rows:
       format: json
       key: "summary.mean"
     n: 100
-    command: "python -m nrnh_torchrl.spherenav.generalisation stress_sweep --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5 --out docs/generalisation episodes=100"
+    command: "python -m nrnh_torchrl.spherenav.generalisation stress_sweep --agents zoo:curriculum_s1_stage5,zoo:curriculum_s2_stage5,zoo:curriculum_s3_stage5 --out docs/generalisation episodes=100"
     section: "#stress-sweep"
