@@ -249,3 +249,68 @@ rows:
     n: 630
     command: "python train.py +experiment=nrnh_phase_order nrnh_table6.models_dir=zoo/car_trifold_s1"
     section: "#phase-order"
+
+  - item: "Arena (b), NRNH-AR-a (tri-fold in (a), DRL in (b)): DRL training episodes that found the target (%)"
+    paper: null
+    paper_text: "trained in (b), no number given"
+    source:
+      file: nrnh_arenas/table6.md
+      format: md_table
+      table: 1
+      row: {method: "NRNH-AR-a"}
+      column: "DRL episodes successful (paper's measure)"
+    n: 630
+    command: "python train.py +experiment=nrnh_arenas nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#arenas"
+
+  - item: "Arena (c), NRNH-AR-a: DRL training episodes that found the target (%)"
+    paper: null
+    paper_text: "trained in (c); Fig. 8 shows one path"
+    source:
+      file: nrnh_arenas/table6.md
+      format: md_table
+      table: 2
+      row: {method: "NRNH-AR-a"}
+      column: "DRL episodes successful (paper's measure)"
+    n: 630
+    command: "python train.py +experiment=nrnh_arenas nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#arenas"
+
+  - item: "Pocket arena (ours), NRNH-AR-a: final evaluation success (%)"
+    paper: null
+    paper_text: "not in the paper"
+    source:
+      file: nrnh_arenas/table6.md
+      format: md_table
+      table: 3
+      row: {method: "NRNH-AR-a"}
+      column: "final eval success"
+    n: 150
+    command: "python train.py +experiment=nrnh_arenas nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#arenas"
+
+  - item: "Pocket arena (ours), NRNH-AR trained there (SSL -> USL -> DRL): final evaluation success (%)"
+    paper: null
+    paper_text: "not in the paper"
+    source:
+      file: nrnh_arenas/table6.md
+      format: md_table
+      table: 3
+      row: {method: "NRNH-AR"}
+      column: "final eval success"
+    n: 150
+    command: "python train.py +experiment=nrnh_arenas nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#arenas"
+
+  - item: "Pocket arena (ours), DDPG from scratch, the best baseline there: final evaluation success (%)"
+    paper: null
+    paper_text: "not in the paper"
+    source:
+      file: nrnh_arenas/table6.md
+      format: md_table
+      table: 3
+      row: {method: "DDPG"}
+      column: "final eval success"
+    n: 150
+    command: "python train.py +experiment=nrnh_arenas nrnh_table6.models_dir=zoo/car_trifold_s1"
+    section: "#arenas"
