@@ -1,0 +1,5 @@
+- +experiment=algo_selection
+- algo=sac
+- env=spherenav_controlled_static
+- seed=1
+- logger=csv
