@@ -3,12 +3,14 @@
     python train.py -m +experiment=algo_selection algo=sac,td3 \\
         env=spherenav_controlled_static,spherenav_controlled_dynamic seed=1,2,3
     python -m nrnh_torchrl.spherenav.algo_selection <multirun dir> [--episodes N] [--workers W]
+    python -m nrnh_torchrl.spherenav.algo_selection <out dir> --agents zoo:<name>,zoo:<name>,...
 
 Every finished run below the folder is evaluated with deterministic actions on its own training env
 (``suite=trained_env``: Tables 11–12) and on the four unseen scenes (``suite=unseen``: Table 13), all runs on the
 same evaluation episodes (seeds disjoint from training, random starts), through one pool of worker processes.
 Suite results go to ``<run>/eval/<suite>/`` and are reused by a later call; the tables go to
-``algo_selection.md`` and ``algo_selection.csv`` in the multirun folder.
+``algo_selection.md`` and ``algo_selection.csv`` in the multirun folder. With ``--agents`` the report is on shipped
+agents instead: each ``zoo:<name>`` stands for one run, its suite results kept in ``<out dir>/<name>/eval/<suite>/``.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ from nrnh_torchrl.evaluation.identity import evaluation_identity, recorded_ident
 from nrnh_torchrl.evaluation.metrics import pooled_successes
 from nrnh_torchrl.evaluation.report import fmt, md_table, write_md_csv
 from nrnh_torchrl.evaluation.stats import mean_or_none
+from nrnh_torchrl.zoo.manifest import is_zoo
 
 log = logging.getLogger(__name__)
 SUITES = ("trained_env", "unseen")
@@ -51,12 +54,14 @@ METRICS = (("success_rate", "Success rate", 3), ("collision_rate", "Collision ra
 
 @dataclass(frozen=True)
 class Run:
-    """A finished training run of the multirun: where it is and what it trained."""
+    """A finished training run of the multirun, or a shipped agent standing for one: where its results go and what
+    it trained. ``checkpoint`` is the agent's ``zoo:<name>``; None means the newest good checkpoint of ``path``."""
 
     path: Path
     env: str
     algo: str
     seed: int
+    checkpoint: str | None = None
 
 
 def finished_runs(root: Path) -> Iterator[tuple[Path, dict]]:
@@ -69,19 +74,41 @@ def finished_runs(root: Path) -> Iterator[tuple[Path, dict]]:
             yield summary_path.parent, summary
 
 
-def find_runs(root: Path) -> list[Run]:
-    """Runs below ``root`` with a final ``summary.json``; one run per (env, algo, seed)."""
+def _one_per_setting(found: Sequence[Run], where: object) -> list[Run]:
     runs: dict[tuple[str, str, int], Run] = {}
-    for path, summary in finished_runs(root):
-        run = Run(path, str(summary["env"]), str(summary["algo"]), int(summary["seed"]))
+    for run in found:
         key = (run.env, run.algo, run.seed)
         if key in runs:
-            raise ConfigError(f"two runs of env={run.env} algo={run.algo} seed={run.seed} below {root}: "
-                              f"{runs[key].path} and {run.path}; the report compares one setting per algo and env")
+            raise ConfigError(f"two runs of env={run.env} algo={run.algo} seed={run.seed} {where}: "
+                              f"{runs[key].checkpoint or runs[key].path} and {run.checkpoint or run.path}; "
+                              "the report compares one setting per algo and env")
         runs[key] = run
-    if not runs:
-        raise ConfigError(f"no finished training runs below {root}; expected <run>/summary.json")
     return sorted(runs.values(), key=lambda r: (r.env, r.algo, r.seed))
+
+
+def find_runs(root: Path) -> list[Run]:
+    """Runs below ``root`` with a final ``summary.json``; one run per (env, algo, seed)."""
+    found = [Run(path, str(summary["env"]), str(summary["algo"]), int(summary["seed"]))
+             for path, summary in finished_runs(root)]
+    if not found:
+        raise ConfigError(f"no finished training runs below {root}; expected <run>/summary.json")
+    return _one_per_setting(found, f"below {root}")
+
+
+def zoo_runs(root: Path, agents: Sequence[str]) -> list[Run]:
+    """Shipped agents (``zoo:<name>``) as runs whose suite results go to ``<root>/<name>/eval/<suite>/``."""
+    from nrnh_torchrl.evaluation.policy_io import resolve_checkpoint
+
+    found = []
+    for agent in agents:
+        if not is_zoo(agent):
+            raise ConfigError(f"--agents entry {agent!r} is not a shipped agent; allowed: zoo:<name>")
+        cfg = resolve_checkpoint(agent).config
+        found.append(Run(Path(root) / agent.removeprefix("zoo:"), str(cfg["env"]["name"]), str(cfg["algo"]["name"]),
+                         int(cfg["seed"]), agent))
+    if not found:
+        raise ConfigError("--agents is empty; give zoo:<name>,zoo:<name>,...")
+    return _one_per_setting(found, "among --agents")
 
 
 def suite_dir(run: Run, suite: str) -> Path:
@@ -99,7 +126,7 @@ def evaluate_runs(runs: Sequence[Run], episodes: int | None = None, workers: str
     overrides = [f"workers={workers}", "plots=false", *([f"episodes={episodes}"] if episodes else []), *extra]
     jobs = []
     for run in runs:
-        checkpoint = resolve_checkpoint(run.path).path.resolve()  # the run's newest good checkpoint
+        checkpoint = run.checkpoint or resolve_checkpoint(run.path).path.resolve()  # else the newest good one
         for suite in suites:
             cfg = evaluate_config(suite, [f"checkpoint={checkpoint}", *overrides])
             if force or stale_results(suite_dir(run, suite) / "results.json", cfg):
@@ -120,14 +147,18 @@ def stale_results(path: Path, cfg: Mapping) -> bool:
     new_identity = evaluation_identity(cfg)
     old_identity = recorded_identity(old)
     wanted = {"episodes": cfg.get("episodes") or cfg["suite"]["episodes"], "seed": cfg["seed"],
-              "checkpoint": str(Path(cfg["checkpoint"])), **new_identity}
+              "checkpoint": _checkpoint_key(cfg["checkpoint"]), **new_identity}
     kept = {"episodes": old.get("episodes"), "seed": old.get("seed"),
-            "checkpoint": str(Path(old["checkpoint"]).resolve()), **old_identity}
+            "checkpoint": _checkpoint_key(old["checkpoint"]), **old_identity}
     differ = [k for k in wanted if wanted[k] != kept.get(k)]
     if differ:
         log.warning("replacing %s: it ran another evaluation (%s)", path,
                     "; ".join(f"{k}: {kept.get(k)!r} -> {wanted[k]!r}" for k in differ))
     return bool(differ)
+
+
+def _checkpoint_key(checkpoint: object) -> str:
+    return str(checkpoint) if is_zoo(str(checkpoint)) else str(Path(str(checkpoint)).resolve())
 
 
 # ------------------------------------------------------------------------------------------------ tables
@@ -225,7 +256,8 @@ def csv_rows(runs: Sequence[Run], results: Mapping) -> list[dict]:
                             "success_lo": row["success_ci"][0], "success_hi": row["success_ci"][1],
                             "collision_rate": row["collision_rate"], "timeout_rate": row["timeout_rate"],
                             "mean_return": row["mean_return"], "mean_length": row["mean_length"],
-                            "mean_path_length": row["mean_path_length"], "run_dir": str(run.path)})
+                            "mean_path_length": row["mean_path_length"],
+                            "run_dir": run.checkpoint or str(run.path)})
     return out
 
 
@@ -246,12 +278,17 @@ def markdown(root: Path, runs: Sequence[Run], results: Mapping) -> str:
 
 def algo_selection_report(root: Path, episodes: int | None = None, workers: str | int = "auto",
                           force: bool = False, out_dir: Path | None = None,
-                          extra: Sequence[str] = ()) -> dict[str, Path]:
-    """Evaluate the multirun below ``root`` where needed and write ``algo_selection.md`` / ``.csv``."""
+                          extra: Sequence[str] = (), agents: Sequence[str] = ()) -> dict[str, Path]:
+    """Evaluate the multirun below ``root`` (or the shipped ``agents``, their results kept below ``root``) where
+    needed and write ``algo_selection.md`` / ``.csv``."""
     root = Path(root)
-    if not root.is_dir():
+    if agents:
+        runs = zoo_runs(root, agents)
+        extra = ["trajectories=false", *extra]  # a folder of kept results: the rates, not the paths
+    elif not root.is_dir():
         raise ConfigError(f"multirun dir {root} does not exist")
-    runs = find_runs(root)
+    else:
+        runs = find_runs(root)
     results = evaluate_runs(runs, episodes, workers, force, extra)
     out = Path(out_dir) if out_dir is not None else root
     return write_md_csv(out, "algo_selection", markdown(root, runs, results), csv_rows(runs, results))
@@ -261,10 +298,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("multirun_dir", type=Path)
     parser.add_argument("--episodes", type=int, default=None, help="episodes per configuration (suite default)")
+    parser.add_argument("--agents", default="", help="comma-separated zoo:<name>: report on these shipped agents, "
+                        "their suite results kept below multirun_dir")
     add_suite_tool_arguments(parser, "the multirun dir")
     args = parser.parse_args(argv)
     return report_or_exit(lambda: algo_selection_report(args.multirun_dir, args.episodes, args.workers, args.force,
-                                                        args.out, args.overrides))
+                                                        args.out, args.overrides,
+                                                        [a for a in args.agents.split(",") if a]))
 
 
 if __name__ == "__main__":

@@ -71,3 +71,22 @@ def test_duplicate_setting_and_empty_folder_fail_clearly(multirun, tmp_path, cap
     (tmp_path / "empty").mkdir()
     assert main([str(tmp_path / "empty")]) == 2
     assert "no finished training runs" in capsys.readouterr().err
+
+
+def test_report_on_shipped_agents_keeps_their_results_below_the_folder(tmp_path, capsys):
+    agent = "zoo:algo_td3_static_s1"
+    paths = algo_selection_report(tmp_path, episodes=2, workers=1, extra=SHORT, agents=[agent])
+    results = tmp_path / "algo_td3_static_s1" / "eval" / "unseen" / "results.json"
+    assert json.loads(results.read_text())["checkpoint"] == agent
+    assert not (results.parent / "trajectories").exists()  # a kept folder holds the rates, not the paths
+    with open(paths["csv"]) as fh:
+        rows = list(csv.DictReader(fh))
+    assert {(r["algo"], r["seed"], r["run_dir"]) for r in rows} == {("td3", "1", agent)}
+    assert "### Table 11: `spherenav_controlled_static`" in paths["markdown"].read_text()
+    stamp = results.stat().st_mtime_ns
+    algo_selection_report(tmp_path, episodes=2, workers=1, extra=SHORT, agents=[agent])  # reused, not redone
+    assert results.stat().st_mtime_ns == stamp
+    assert main([str(tmp_path), "--agents", "zoo:nope"]) == 2
+    assert "algo_td3_static_s1" in capsys.readouterr().err  # the known names
+    assert main([str(tmp_path), "--agents", "runs/x"]) == 2
+    assert "allowed: zoo:<name>" in capsys.readouterr().err

@@ -1,5 +1,0 @@
-- +experiment=algo_selection
-- algo=sac
-- env=spherenav_controlled_static
-- seed=1
-- logger=csv
