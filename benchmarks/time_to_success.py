@@ -81,6 +81,15 @@ class Clock:
         return sr, seconds
 
 
+def first_hit(contestant: str, seed: int, marks: Sequence[tuple[int, float, float]], target: float,
+              frames: int, seconds: float) -> Result:
+    """The first evaluation (frames, training seconds, SR) at or above ``target``; else the whole run, censored."""
+    hit = next((m for m in marks if m[2] >= target), None)
+    if hit is None:
+        return Result(contestant, seed, frames, seconds, marks[-1][2] if marks else math.nan, False)
+    return Result(contestant, seed, hit[0], hit[1], hit[2], True)
+
+
 def run_ours(plain: dict, target: float) -> Result:
     from nrnh_torchrl.algorithms import build_algorithm
     from nrnh_torchrl.core.envs import make_env, reward_term_names
@@ -116,11 +125,7 @@ def run_ours(plain: dict, target: float) -> Result:
         end = time.perf_counter() - clock.t0 - clock.paused
     train_env.close()
     eval_env.close()
-    hit = next((m for m in marks if m[2] >= target), None)
-    if hit is None:
-        last = marks[-1][2] if marks else math.nan
-        return Result("ours", seed, phase.progress.frames, end, last, False)
-    return Result("ours", seed, hit[0], hit[1], hit[2], True)
+    return first_hit("ours", seed, marks, target, phase.progress.frames, end)
 
 
 def run_sb3(plain: dict, target: float, max_frames: int, every: int, episodes: int) -> Result:
@@ -169,11 +174,7 @@ def run_sb3(plain: dict, target: float, max_frames: int, every: int, episodes: i
     end = time.perf_counter() - clock.t0 - clock.paused
     venv.close()
     eval_env.close()
-    hit = next((m for m in marks if m[2] >= target), None)
-    if hit is None:
-        last = marks[-1][2] if marks else math.nan
-        return Result("sb3", seed, max_frames, end, last, False)
-    return Result("sb3", seed, hit[0], hit[1], hit[2], True)
+    return first_hit("sb3", seed, marks, target, max_frames, end)
 
 
 def report(results: Sequence[Result], target: float) -> None:
