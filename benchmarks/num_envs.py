@@ -1,4 +1,4 @@
-"""Training frames/s against ``train.num_envs``: N SphereNav copies stepped as one batched env (SerialEnv).
+"""Training frames/s against ``train.num_envs``: N SphereNav copies stepped in lockstep as one batched env.
 
 Runs the whole training job (``nrnh_torchrl.core.pipeline.run``: collection, replay, updates at UTD 1) for
 ``--frames`` frames with each N in turn, alternating over ``--repeats`` rounds, and prints each N's median frames/s
@@ -41,8 +41,8 @@ def one_run(n: int, frames: int, algo: str, width: int) -> float:
         t0 = time.perf_counter()
         summary = run(cfg, run_dir=Path(tmp) / "run")
         wall = time.perf_counter() - t0
-    assert summary["frames"] == frames
-    return frames / wall
+    assert summary["frames"] >= frames  # whole batches: a multiple of frames_per_batch
+    return summary["frames"] / wall
 
 
 def main() -> None:

@@ -11,6 +11,11 @@ that point, and the ratio of the median seconds, ours / SB3. A run that does not
 
     python benchmarks/time_to_success.py [--seeds 1 2 3] [--target 0.9] [--every 12500] [--episodes 50]
                                          [--max-frames 150000] [--preset stage1_best] [--only ours|sb3]
+                                         [--out results.jsonl]
+    python benchmarks/time_to_success.py --report a.jsonl b.jsonl     # one table from runs made apart
+
+``--out`` appends one JSON line per finished run (its evaluations included), so the six runs can be split over
+processes or machines of one kind and reported together with ``--report``.
 
 SB3 (``pip install -e .[bench]``) sees its observations through ``VecNormalize`` (observations only, frozen for
 evaluation), as ours sees them through its running normalisation. Several core-hours at the defaults: each
@@ -20,13 +25,14 @@ contestant trains 75k-150k frames per seed.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import statistics
 import tempfile
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, field
 from functools import partial
 from pathlib import Path
 
@@ -44,6 +50,7 @@ class Result:
     seconds: float
     success_rate: float
     reached: bool
+    marks: list[tuple[int, float, float]] = field(default_factory=list)
 
     def cell(self) -> str:
         mark = "" if self.reached else ">"
@@ -86,8 +93,28 @@ def first_hit(contestant: str, seed: int, marks: Sequence[tuple[int, float, floa
     """The first evaluation (frames, training seconds, SR) at or above ``target``; else the whole run, censored."""
     hit = next((m for m in marks if m[2] >= target), None)
     if hit is None:
-        return Result(contestant, seed, frames, seconds, marks[-1][2] if marks else math.nan, False)
-    return Result(contestant, seed, hit[0], hit[1], hit[2], True)
+        return Result(contestant, seed, frames, seconds, marks[-1][2] if marks else math.nan, False, list(marks))
+    return Result(contestant, seed, hit[0], hit[1], hit[2], True, list(marks))
+
+
+def save(result: Result, path: Path, settings: dict) -> None:
+    """Append one finished run, with the settings it ran under and the load it saw, as a JSON line."""
+    record = {**asdict(result), **settings, "load_average": os.getloadavg()[0]}
+    with path.open("a") as f:
+        f.write(json.dumps(record) + "\n")
+
+
+def load(paths: Sequence[Path]) -> tuple[list[Result], float]:
+    """The runs kept in ``paths``; their settings must agree."""
+    records = [json.loads(line) for p in paths for line in p.read_text().splitlines() if line.strip()]
+    if not records:
+        raise SystemExit("error: --report found no runs in " + " ".join(map(str, paths)))
+    keys = ("preset", "target", "every", "episodes", "max_frames")
+    settings = {tuple(r[k] for k in keys) for r in records}
+    if len(settings) > 1:
+        raise SystemExit(f"error: --report files mix settings {sorted(settings)} of {keys}")
+    fields = set(Result.__dataclass_fields__)
+    return [Result(**{k: v for k, v in r.items() if k in fields}) for r in records], float(records[0]["target"])
 
 
 def run_ours(plain: dict, target: float) -> Result:
@@ -178,21 +205,43 @@ def run_sb3(plain: dict, target: float, max_frames: int, every: int, episodes: i
 
 
 def report(results: Sequence[Result], target: float) -> None:
-    print(f"\nTraining seconds (evaluation excluded) to a fresh evaluation with SR >= {target}; "
-          f"load average {os.getloadavg()[0]:.2f}")
+    print(f"\nTraining seconds (evaluation excluded) to a fresh evaluation with SR >= {target}\n")
     seeds = sorted({r.seed for r in results})
     names = [c for c in ("ours", "sb3") if any(r.contestant == c for r in results)]
-    print("| seed | " + " | ".join(names) + " |")
-    print("|---|" + "---|" * len(names))
+    pair = len(names) == 2
+    runs = {(r.contestant, r.seed): r for r in results}
+    print("| seed | " + " | ".join(names) + (" | ours / SB3 |" if pair else " |"))
+    print("|---|" + "---|" * (len(names) + pair))
     for s in seeds:
-        cells = [next((r.cell() for r in results if r.contestant == c and r.seed == s), "–") for c in names]
+        cells = [runs[c, s].cell() if (c, s) in runs else "–" for c in names]
+        if pair:
+            both = ("ours", s) in runs and ("sb3", s) in runs
+            cells.append(f"{runs['ours', s].seconds / runs['sb3', s].seconds:.2f}" if both else "–")
         print(f"| {s} | " + " | ".join(cells) + " |")
     medians = {c: statistics.median(r.seconds for r in results if r.contestant == c) for c in names}
-    print("| median | " + " | ".join(f"{medians[c]:.0f} s" for c in names) + " |")
-    if len(names) == 2:
+    frames = {c: statistics.median(r.frames for r in results if r.contestant == c) for c in names}
+    print("| median | " + " | ".join(f"{medians[c]:.0f} s ({frames[c]:.0f} frames)" for c in names)
+          + (f" | {medians['ours'] / medians['sb3']:.2f} |" if pair else " |"))
+    if pair:
         censored = any(not r.reached for r in results)
-        print(f"ours / SB3, median seconds: {medians['ours'] / medians['sb3']:.2f}"
+        print(f"\nours / SB3, median seconds: {medians['ours'] / medians['sb3']:.2f}; median frames: "
+              f"{frames['ours'] / frames['sb3']:.2f}"
               + (" (a run marked > did not reach the target: its time is a lower bound)" if censored else ""))
+    curves(results, names, seeds)
+
+
+def curves(results: Sequence[Result], names: Sequence[str], seeds: Sequence[int]) -> None:
+    """Each run's evaluations: success rate and training seconds at every evaluated frame count."""
+    runs = {(r.contestant, r.seed): r for r in results}
+    columns = [(c, s) for c in names for s in seeds if (c, s) in runs]
+    marks = {key: {m[0]: m for m in runs[key].marks} for key in columns}
+    frames = sorted({f for key in columns for f in marks[key]})
+    print("\nEvaluations (SR, training seconds at the evaluation)\n")
+    print("| frames | " + " | ".join(f"{c} seed {s}" for c, s in columns) + " |")
+    print("|---|" + "---|" * len(columns))
+    for f in frames:
+        cells = [f"{marks[k][f][2]:.2f} ({marks[k][f][1]:.0f} s)" if f in marks[k] else "" for k in columns]
+        print(f"| {f} | " + " | ".join(cells) + " |")
 
 
 def main() -> None:
@@ -204,22 +253,36 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=50, help="episodes per evaluation")
     ap.add_argument("--max-frames", type=int, default=150000)
     ap.add_argument("--only", choices=("ours", "sb3"), default=None)
+    ap.add_argument("--out", type=Path, default=None, help="append each finished run to this JSON-lines file")
+    ap.add_argument("--report", type=Path, nargs="+", default=None, help="print the table of runs kept by --out")
     args = ap.parse_args()
+    if args.report:
+        missing = [str(p) for p in args.report if not p.is_file()]
+        if missing:
+            ap.error(f"--report {' '.join(missing)}: no such file")
+        report(*load(args.report))
+        return
     for name, value, low in (("--every", args.every, 1), ("--episodes", args.episodes, 1),
                              ("--max-frames", args.max_frames, args.every)):
         if value < low:
             ap.error(f"{name}={value} is below {low}")
     if not 0.0 < args.target <= 1.0:
         ap.error(f"--target={args.target} is outside (0, 1]")
+    settings = {"preset": args.preset, "target": args.target, "every": args.every, "episodes": args.episodes,
+                "max_frames": args.max_frames}
     results = []
     for seed in args.seeds:
         plain = preset_config(args.preset, seed, args.max_frames, args.every, args.episodes)
-        if args.only in (None, "ours"):
-            results.append(run_ours(plain, args.target))
-            print(f"ours seed {seed}: {results[-1].cell()}", flush=True)
-        if args.only in (None, "sb3"):
-            results.append(run_sb3(plain, args.target, args.max_frames, args.every, args.episodes))
-            print(f"sb3 seed {seed}: {results[-1].cell()}", flush=True)
+        for name in ("ours", "sb3"):
+            if args.only not in (None, name):
+                continue
+            if name == "ours":
+                results.append(run_ours(plain, args.target))
+            else:
+                results.append(run_sb3(plain, args.target, args.max_frames, args.every, args.episodes))
+            print(f"{name} seed {seed}: {results[-1].cell()}", flush=True)
+            if args.out is not None:
+                save(results[-1], args.out, settings)
     report(results, args.target)
 
 

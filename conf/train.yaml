@@ -31,7 +31,7 @@ threads: auto
 train:
   total_frames: 20000
   frames_per_batch: 50
-  # training env copies stepped as one batched env (torchrl SerialEnv); frames_per_batch counts all copies' frames
+  # training env copies stepped in lockstep as one batched env; frames_per_batch counts all copies' frames
   # and must be a multiple of num_envs; updates stay utd_ratio per frame
   num_envs: 1
   init_random_frames: 2000

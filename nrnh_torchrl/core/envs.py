@@ -24,7 +24,6 @@ from torchrl.envs import (
     ObservationNorm,
     RenameTransform,
     RewardSum,
-    SerialEnv,
     StepCounter,
     TransformedEnv,
 )
@@ -108,6 +107,26 @@ def wrapped_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None, seed: int) -> 
     return base
 
 
+def batched_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None, seed: int, num_envs: int) -> GymWrapper:
+    """``num_envs`` gymnasium envs stepped in lockstep as one TorchRL env of batch size ``[num_envs]``.
+
+    gymnasium's ``SyncVectorEnv`` steps the copies in this process, with its autoreset off: torchrl resets each copy
+    when its episode ends (a partial reset, ``options={"reset_mask": ...}``), so every step's next observation is
+    the copy's own, final ones included. One ``GymWrapper`` call and one pass of the transforms serve all copies,
+    which is what makes a frame cheaper than through torchrl's ``SerialEnv`` (a wrapper and a TensorDict per copy;
+    ``benchmarks/torchrl_env_step.py --num-envs`` measures both). Copy k is seeded with ``seed + k``, gymnasium's
+    convention for vector envs.
+    """
+    vector = gym.vector.SyncVectorEnv([partial(make_gym_env, env_cfg, reward_cfg)] * num_envs,
+                                      autoreset_mode=gym.vector.AutoresetMode.DISABLED)
+    _, sample_info = vector.reset(seed=seed)
+    base = GymWrapper(vector)
+    spec = info_spec_from_sample(sample_info, batch_size=(num_envs,))
+    if len(spec.keys()):
+        base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
+    return base
+
+
 def make_env(
     env_cfg: Mapping,
     reward_cfg: Mapping | None,
@@ -123,11 +142,11 @@ def make_env(
     cost). ``frozen_norm=True`` gives an ObservationNorm instead, whose loc/scale :func:`copy_obs_stats` sets
     from a training env: an affine map, for evaluation envs that must not update statistics anyway.
     ``lean_norm=False`` gives torchrl's own VecNormV2 (benchmarks and tests compare the two).
-    ``num_envs > 1`` steps that many copies as one batched env (torchrl's ``SerialEnv``, batch size
-    ``[num_envs]``; copy k seeded from ``seed`` as ``SerialEnv`` seeds its workers), under one set of transforms.
+    ``num_envs > 1`` steps that many copies in lockstep as one batched env (:func:`batched_gym_env`, batch size
+    ``[num_envs]``, copy k seeded with ``seed + k``), under one set of transforms.
     """
     if num_envs > 1:
-        base = SerialEnv(num_envs, partial(wrapped_gym_env, env_cfg, reward_cfg, seed))
+        base = batched_gym_env(env_cfg, reward_cfg, seed, num_envs)
     else:
         base = wrapped_gym_env(env_cfg, reward_cfg, seed)
     transforms = [StepCounter(), InitTracker(), DoubleToFloat(), RewardSum()]
@@ -199,12 +218,13 @@ def gym_unwrapped(env: TransformedEnv) -> gym.Env:
 
 def gym_envs(env: TransformedEnv) -> list[gym.Env]:
     """Every gymnasium env inside a TorchRL env made by :func:`make_env`: one, or ``num_envs`` copies."""
-    base = env.base_env
-    if isinstance(base, SerialEnv):
-        if base.is_closed:
-            base.start()
-        return [wrapper._env.unwrapped for wrapper in base._envs]
-    return [base._env.unwrapped]
+    return [wrapped.unwrapped for wrapped in _wrapped_gym_envs(env)]
+
+
+def _wrapped_gym_envs(env: TransformedEnv) -> list[gym.Env]:
+    """The gymnasium envs inside, with their wrappers (time limit included): one, or the vector env's copies."""
+    inner = env.base_env._env
+    return list(inner.envs) if isinstance(inner, gym.vector.SyncVectorEnv) else [inner]
 
 
 def episode_step_limit(env: TransformedEnv | gym.Env) -> int:
@@ -213,7 +233,7 @@ def episode_step_limit(env: TransformedEnv | gym.Env) -> int:
     Evaluation steps the bare simulator, without gymnasium's TimeLimit wrapper, so it caps each episode here; an
     env with neither limit would never end an episode that does not terminate, and is refused in one line.
     """
-    gym_env = env.base_env._env if isinstance(env, TransformedEnv) else env
+    gym_env = _wrapped_gym_envs(env)[0] if isinstance(env, TransformedEnv) else env
     limit = gym_env.spec.max_episode_steps if gym_env.spec is not None else None
     if limit is None:
         inner = gym_env.unwrapped

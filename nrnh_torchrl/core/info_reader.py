@@ -16,8 +16,12 @@ from torchrl.data import Composite, Unbounded
 from torchrl.envs.libs.gym import default_info_dict_reader
 
 
-def info_spec_from_sample(info: Mapping[str, Any]) -> Composite:
-    """Build a Composite spec from one ``info`` dict (numeric scalars and arrays only)."""
+def info_spec_from_sample(info: Mapping[str, Any], batch_size: tuple[int, ...] = ()) -> Composite:
+    """Build a Composite spec from one ``info`` dict (numeric scalars and arrays only).
+
+    ``batch_size`` is a vector env's ``(num_envs,)``: its ``info`` holds one row per copy (and a ``_<key>`` mask of
+    the copies that reported it, which is skipped).
+    """
     specs = {}
     for key, value in info.items():
         if key.startswith("_"):
@@ -29,7 +33,7 @@ def info_spec_from_sample(info: Mapping[str, Any]) -> Composite:
         if dtype == torch.float64:
             dtype = torch.float32
         specs[key] = Unbounded(shape=arr.shape, dtype=dtype)
-    return Composite(specs, shape=())
+    return Composite(specs, shape=batch_size)
 
 
 class NumpyInfoReader(default_info_dict_reader):

@@ -1,9 +1,10 @@
 """Running observation statistics at the cost of a few tensor ops per step.
 
 torchrl's ``VecNormV2`` does its update and normalisation through TensorDict operations, which cost more per env
-step than the PyBullet step itself. For the one case
-every training env of this project uses (one observation key, one env, statistics on the CPU),
-:class:`LeanVecNorm` does the same arithmetic on the stored leaf tensors directly. The results are
+step than the PyBullet step itself. For the cases
+the training envs of this project use (one observation key, statistics on the CPU, one env or a batch of envs
+sharing one set of statistics with ``reduce_batch_dims=True``), :class:`LeanVecNorm` does the same arithmetic on the
+stored leaf tensors directly. The results are
 bit-identical (a test steps both side by side), and so are the state dict, checkpoints and every
 ``VecNormV2`` method, because it *is* a ``VecNormV2``. Any other case runs ``VecNormV2``'s own code.
 
@@ -37,7 +38,8 @@ def loc_scale(norm: VecNormV2, key: str) -> tuple[torch.Tensor, torch.Tensor]:
 
 
 class LeanVecNorm(VecNormV2):
-    """``VecNormV2`` with a plain-tensor step for a single key of a single env (see the module docstring)."""
+    """``VecNormV2`` with a plain-tensor step for a single key, of one env or of a batch of envs sharing one set of
+    statistics (see the module docstring)."""
 
     def _lean(self, next_tensordict: TensorDictBase) -> bool:
         return (
@@ -46,7 +48,7 @@ class LeanVecNorm(VecNormV2):
             and len(self.in_keys) == 1
             and list(self.out_keys) == list(self.in_keys)
             and self.in_keys[0] in next_tensordict.keys()  # (resets run with missing keys tolerated)
-            and next_tensordict.batch_dims == 0
+            and (next_tensordict.batch_dims == 0 or (next_tensordict.batch_dims == 1 and self.reduce_batch_dims))
             and next_tensordict.device in (None, torch.device("cpu"))
         )
 
@@ -56,12 +58,19 @@ class LeanVecNorm(VecNormV2):
         key = self.in_keys[0]
         x = next_tensordict.get(key)
         with self.lock:
-            if not self.frozen:  # VecNormV2._stateful_update for one unbatched env
+            if not self.frozen:  # VecNormV2._stateful_update: one env, or a batch reduced to its mean
                 count = self._count.get(key)
-                count.add_(1)
-                weight = 1 - self.decay if self.decay != 1.0 else 1 / count
-                self._loc.get(key).lerp_(x, weight)
-                self._var.get(key).lerp_(x.pow(2), weight)
+                if next_tensordict.batch_dims:
+                    n = next_tensordict.numel()
+                    count.add_(n)
+                    weight = 1 - self.decay**n if self.decay != 1.0 else n / count
+                    mean, mean_sq = x.mean(dim=(0,)), x.pow(2).mean(dim=(0,))
+                else:
+                    count.add_(1)
+                    weight = 1 - self.decay if self.decay != 1.0 else 1 / count
+                    mean, mean_sq = x, x.pow(2)
+                self._loc.get(key).lerp_(mean, weight)
+                self._var.get(key).lerp_(mean_sq, weight)
             loc, scale = loc_scale(self, key)
             next_tensordict.set(key, (x - loc) / scale)
         return next_tensordict

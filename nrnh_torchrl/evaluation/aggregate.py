@@ -4,7 +4,8 @@ Every run folder below the directory with a ``.hydra/overrides.yaml`` is one run
 overrides with ``seed`` removed (one group per setting of a sweep such as ``reward.terms.<term>.weight=...
 seed=1,2,3``). Per setting: mean and IQM of the final success rate over seeds, each with a percentile
 bootstrap 95 % interval over seeds, beside every seed's own success rate with its 95 % Wilson interval.
-Writes ``aggregate.md``, ``aggregate.csv`` (a row per setting) and ``aggregate_seeds.csv`` (a row per run).
+Writes ``aggregate.md`` (with every run's learning curve: the success rate of its in-training evaluations),
+``aggregate.csv`` (a row per setting) and ``aggregate_seeds.csv`` (a row per run).
 """
 
 from __future__ import annotations
@@ -39,6 +40,9 @@ class RunRecord:
     frames: int
     # the setting's overrides one by one (seed removed), for telling what varies across the sweep
     overrides: tuple[str, ...] = ()
+    # (frames, success rate) of each in-training evaluation, and the run's wall time (None where not recorded)
+    history: tuple[tuple[int, float], ...] = ()
+    wall_time_s: float | None = None
 
 
 def _without_seed(overrides: Sequence[str]) -> list[str]:
@@ -79,8 +83,10 @@ def find_runs(root: Path) -> tuple[list[RunRecord], list[Path]]:
             incomplete.append(run_dir)
             continue
         overrides = yaml.safe_load(ov.read_text()) or []
+        history = tuple((int(h["frames"]), float(h["success_rate"])) for h in summary.get("eval_history") or [])
         runs.append(RunRecord(run_dir, setting_of(overrides), int(summary["seed"]), summary["eval"],
-                              int(summary.get("frames", 0)), tuple(_without_seed(overrides))))
+                              int(summary.get("frames", 0)), tuple(_without_seed(overrides)), history,
+                              summary.get("wall_time_s")))
     return runs, incomplete
 
 
@@ -98,7 +104,8 @@ def seed_row(run: RunRecord) -> dict:
     lo, hi = wilson_interval(round(ev["success_rate"] * n), n)
     return {"setting": run.setting, "seed": run.seed, "n": n, "success_rate": ev["success_rate"], "success_lo": lo,
             "success_hi": hi, "collision_rate": ev.get("collision_rate"), "timeout_rate": ev.get("timeout_rate"),
-            "mean_return": ev.get("mean_return"), "frames": run.frames, "run_dir": str(run.path)}
+            "mean_return": ev.get("mean_return"), "frames": run.frames, "wall_time_s": run.wall_time_s,
+            "run_dir": str(run.path)}
 
 
 def setting_row(setting: str, runs: Sequence[RunRecord], resamples: int = 10_000,
@@ -124,8 +131,16 @@ def _write_csv(path: Path, rows: Sequence[Mapping]) -> None:
         writer.writerows(rows)
 
 
+def curves_table(columns: Sequence[tuple[str, Sequence[tuple[int, float]]]]) -> list[str]:
+    """Markdown rows of learning curves: one row per evaluated frame count, one column per run."""
+    frames = sorted({f for _, history in columns for f, _ in history})
+    by_run = [dict(history) for _, history in columns]
+    rows = [[f, *(fmt(h[f]) if f in h else "" for h in by_run)] for f in frames]
+    return md_table(["Frames", *(label for label, _ in columns)], rows)
+
+
 def markdown(root: Path, settings: Sequence[Mapping], seeds: Sequence[Mapping], incomplete: Sequence[Path],
-             common: Sequence[str] = ()) -> str:
+             common: Sequence[str] = (), curves: Sequence[tuple[str, Sequence[tuple[int, float]]]] = ()) -> str:
     lines = [f"# Aggregate of `{root}`", "",
              "Mean and IQM of the final success rate over seeds, with percentile-bootstrap 95 % intervals over "
              "seeds; per seed, the success rate with its 95 % Wilson interval over that run's episodes.", ""]
@@ -140,12 +155,15 @@ def markdown(root: Path, settings: Sequence[Mapping], seeds: Sequence[Mapping], 
          for s in settings])
     for s in settings:
         rows = [[r["seed"], r["n"], fmt(r["success_rate"]), ci_text((r["success_lo"], r["success_hi"])),
-                 fmt(r["collision_rate"]), fmt(r["mean_return"], 2), r["frames"]]
+                 fmt(r["collision_rate"]), fmt(r["mean_return"], 2), r["frames"], fmt(r["wall_time_s"], 0)]
                 for r in seeds if r["setting"] == s["setting"]]
         rows.append(["**mean**", "", f"**{fmt(s['success_mean'])}**",
-                     "bootstrap " + ci_text((s["success_mean_lo"], s["success_mean_hi"])), "", "", ""])
+                     "bootstrap " + ci_text((s["success_mean_lo"], s["success_mean_hi"])), "", "", "", ""])
         lines += ["", f"## {label(s)}", "",
-                  *md_table(["Seed", "n", "SR", "95% Wilson", "CR", "Mean return", "Frames"], rows)]
+                  *md_table(["Seed", "n", "SR", "95% Wilson", "CR", "Mean return", "Frames", "Wall s"], rows)]
+    if any(history for _, history in curves):
+        lines += ["", "## Learning curves", "", "Success rate of each run's in-training evaluations.", "",
+                  *curves_table(curves)]
     if incomplete:
         lines += ["", "Runs without a final summary (left out): " + ", ".join(f"`{p}`" for p in incomplete)]
     return "\n".join(lines) + "\n"
@@ -167,7 +185,9 @@ def aggregate(root: Path, out_dir: Path | None = None, resamples: int = 10_000) 
     out = Path(out_dir) if out_dir is not None else root
     out.mkdir(parents=True, exist_ok=True)
     paths = {"markdown": out / "aggregate.md", "csv": out / "aggregate.csv", "seeds_csv": out / "aggregate_seeds.csv"}
-    paths["markdown"].write_text(markdown(root, settings, seeds, incomplete, common))
+    label = (lambda r: varied_label(r, common)) if len(groups) > 1 else (lambda r: r.setting)
+    curves = [(f"{label(r)}, seed {r.seed}", r.history) for v in groups.values() for r in v]
+    paths["markdown"].write_text(markdown(root, settings, seeds, incomplete, common, curves))
     _write_csv(paths["csv"], settings)
     _write_csv(paths["seeds_csv"], seeds)
     return paths

@@ -66,3 +66,63 @@ def test_bad_num_envs_is_one_line(overrides, message):
     with pytest.raises(ConfigError) as err:
         check_config(cfg)
     assert message in str(err.value)
+
+
+def _short_stage1(max_steps: int) -> dict:
+    return {**STAGE1, "params": {"preset": "stage1", "max_steps": max_steps}}
+
+
+def test_copy_k_of_the_batched_env_is_the_single_env_seeded_seed_plus_k():
+    """Lockstep copies: each copy's steps, rewards and episode ends, across its resets, are those of one env."""
+    seed, n, steps = 7, 3, 60
+    torch.manual_seed(0)
+    actions = torch.rand(steps, n, 2) * 2 - 1
+    batched = make_env(_short_stage1(25), None, seed, None, num_envs=n)
+    singles = [make_env(_short_stage1(25), None, seed + k, None) for k in range(n)]
+    try:
+        td, tds = batched.reset(), [env.reset() for env in singles]
+        ends = 0
+        for t in range(steps):
+            td["action"] = actions[t]
+            out, td = batched.step_and_maybe_reset(td)
+            for k, env in enumerate(singles):
+                tds[k]["action"] = actions[t, k]
+                one, tds[k] = env.step_and_maybe_reset(tds[k])
+                for key in ("observation", "reward", "done", "truncated", "step_count"):
+                    assert torch.equal(out["next", key][k], one["next", key]), (t, k, key)
+                assert torch.equal(td["observation"][k], tds[k]["observation"]), (t, k)
+            ends += int(out["next", "done"].sum())
+        assert ends >= n * 2  # every copy crossed episode ends, reset on its own
+    finally:
+        batched.close()
+        for env in singles:
+            env.close()
+
+
+@pytest.mark.parametrize("decay", [0.9999, 1.0])
+def test_the_batched_lean_norm_is_vecnormv2_bit_for_bit(decay):
+    from nrnh_torchrl.core.envs import obs_normalizer
+    from nrnh_torchrl.core.running_norm import LeanVecNorm
+
+    norm = {"enabled": True, "decay": decay, "replay": "raw"}
+    lean, stock = (make_env(_short_stage1(30), None, 3, norm, num_envs=2, lean_norm=flag) for flag in (True, False))
+    assert type(obs_normalizer(lean)) is LeanVecNorm and type(obs_normalizer(stock)) is not LeanVecNorm
+    try:
+        torch.manual_seed(1)
+        actions = torch.rand(80, 2, 2) * 2 - 1
+        seen = []
+        for env in (lean, stock):
+            td, obs = env.reset(), []
+            for a in actions:
+                td["action"] = a
+                out, td = env.step_and_maybe_reset(td)
+                obs.append(out["next", "observation"].clone())
+            seen.append(torch.stack(obs))
+        finite = torch.isfinite(seen[1])
+        assert finite.float().mean() > 0.9 and torch.equal(seen[0][finite], seen[1][finite])
+        a, b = obs_normalizer(lean), obs_normalizer(stock)
+        for stat in ("_loc", "_var", "_count"):
+            assert torch.equal(getattr(a, stat).get("observation"), getattr(b, stat).get("observation")), stat
+    finally:
+        lean.close()
+        stock.close()

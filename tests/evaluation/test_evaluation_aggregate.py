@@ -83,3 +83,24 @@ def test_cli_and_errors(tmp_path, capsys):
     (tmp_path / "empty").mkdir()
     assert agg.main([str(tmp_path / "empty")]) == 2
     assert "no finished runs below" in capsys.readouterr().err
+
+
+def test_the_markdown_holds_each_runs_learning_curve(tmp_path):
+    root = fake_multirun(tmp_path / "multirun", runs=RUNS[:1] + RUNS[3:4])
+    for run, history in zip(sorted(root.iterdir()), ([(500, 0.1), (1000, 0.4)], [(500, 0.3), (1000, 0.9)]),
+                            strict=True):
+        summary = json.loads((run / "summary.json").read_text())
+        summary["eval_history"] = [{"frames": f, "success_rate": sr, "n": 50} for f, sr in history]
+        summary["wall_time_s"] = 12.0
+        (run / "summary.json").write_text(json.dumps(summary))
+    md = agg.aggregate(root, resamples=200)["markdown"].read_text()
+    curves = md[md.index("## Learning curves"):]
+    assert ("| Frames | reward.terms.safety.weight=0, seed 1 | reward.terms.safety.weight=1, seed 1 |"
+            in curves)
+    assert "| 500 | 0.100 | 0.300 |" in curves and "| 1000 | 0.400 | 0.900 |" in curves
+    assert "| 1 | 50 | 0.400 |" in md and "| 12 |" in md  # the seed rows carry the wall time
+
+
+def test_runs_without_an_evaluation_history_print_no_curves(tmp_path):
+    md = agg.aggregate(fake_multirun(tmp_path / "multirun"), resamples=200)["markdown"].read_text()
+    assert "## Learning curves" not in md
