@@ -1,0 +1,8 @@
+- +experiment=stage1_best
+- algo.n_step=1
+- train.num_envs=5
+- seed=1
+- train.total_frames=50000
+- eval.episodes=50
+- logger=csv
+- train.progress_bar=False
