@@ -18,8 +18,9 @@ that point, and the ratio of the median seconds, ours / SB3. A run that does not
 processes or machines of one kind and reported together with ``--report``.
 
 SB3 (``pip install -e .[bench]``) sees its observations through ``VecNormalize`` (observations only, frozen for
-evaluation), as ours sees them through its running normalisation. Several core-hours at the defaults: each
-contestant trains 75k-150k frames per seed.
+evaluation), as ours sees them through its running normalisation. Each run trains until its first evaluation at
+the target, or ``--max-frames``; the runs are long (tens of thousands of frames of SAC each), so split them over
+cores with ``--only`` / ``--seeds`` / ``--out``.
 """
 
 from __future__ import annotations
