@@ -11,10 +11,12 @@ that point, and the ratio of the median seconds, ours / SB3. A run that does not
 
     python benchmarks/time_to_success.py [--seeds 1 2 3] [--target 0.9] [--every 12500] [--episodes 50]
                                          [--max-frames 150000] [--preset stage1_best] [--only ours|sb3]
-                                         [--out results.jsonl]
+                                         [--sb3-schedule interleaved|batched] [--out results.jsonl]
     python benchmarks/time_to_success.py --report a.jsonl b.jsonl     # one table from runs made apart
 
-``--out`` appends one JSON line per finished run (its evaluations included), so the six runs can be split over
+``--sb3-schedule batched`` makes SB3 collect ``train.frames_per_batch`` frames and then their updates, as ours does,
+for telling how much of a difference in frames comes from the update schedule. ``--out`` appends one JSON line per
+finished run (its evaluations included), so the six runs can be split over
 processes or machines of one kind and reported together with ``--report``.
 
 SB3 (``pip install -e .[bench]``) sees its observations through ``VecNormalize`` (observations only, frozen for
@@ -110,8 +112,8 @@ def load(paths: Sequence[Path]) -> tuple[list[Result], float]:
     records = [json.loads(line) for p in paths for line in p.read_text().splitlines() if line.strip()]
     if not records:
         raise SystemExit("error: --report found no runs in " + " ".join(map(str, paths)))
-    keys = ("preset", "target", "every", "episodes", "max_frames")
-    settings = {tuple(r[k] for k in keys) for r in records}
+    keys = ("preset", "target", "every", "episodes", "max_frames", "sb3_schedule")
+    settings = {tuple(r.get(k, "interleaved" if k == "sb3_schedule" else None) for k in keys) for r in records}
     if len(settings) > 1:
         raise SystemExit(f"error: --report files mix settings {sorted(settings)} of {keys}")
     fields = set(Result.__dataclass_fields__)
@@ -156,7 +158,10 @@ def run_ours(plain: dict, target: float) -> Result:
     return first_hit("ours", seed, marks, target, phase.progress.frames, end)
 
 
-def run_sb3(plain: dict, target: float, max_frames: int, every: int, episodes: int) -> Result:
+def run_sb3(plain: dict, target: float, max_frames: int, every: int, episodes: int,
+            schedule: str = "interleaved") -> Result:
+    """SB3's SAC on the preset; ``schedule="batched"`` collects ``train.frames_per_batch`` frames and then makes
+    their updates, as ours does, instead of SB3's usual one frame then ``utd`` updates."""
     import gymnasium as gym
     import stable_baselines3 as sb3
     from stable_baselines3.common.callbacks import BaseCallback
@@ -175,9 +180,11 @@ def run_sb3(plain: dict, target: float, max_frames: int, every: int, episodes: i
     utd = float(plain["train"]["utd_ratio"])
     if utd != int(utd):
         raise SystemExit(f"error: train.utd_ratio={utd} is not a whole number; SB3 takes whole gradient_steps")
+    frames_per_update = int(plain["train"]["frames_per_batch"]) if schedule == "batched" else 1
     model = sb3.SAC("MlpPolicy", venv, learning_rate=float(algo["actor_lr"]), buffer_size=int(algo["buffer_size"]),
                     learning_starts=int(plain["train"]["init_random_frames"]), batch_size=int(algo["batch_size"]),
-                    tau=float(algo["tau"]), gamma=float(algo["gamma"]), train_freq=1, gradient_steps=int(utd),
+                    tau=float(algo["tau"]), gamma=float(algo["gamma"]), train_freq=(frames_per_update, "step"),
+                    gradient_steps=int(utd * frames_per_update),
                     n_steps=int(algo.get("n_step", 1)), seed=seed, policy_kwargs={"net_arch": width},
                     device="cpu", verbose=0)
     clock, marks = Clock(), []
@@ -254,6 +261,8 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=50, help="episodes per evaluation")
     ap.add_argument("--max-frames", type=int, default=150000)
     ap.add_argument("--only", choices=("ours", "sb3"), default=None)
+    ap.add_argument("--sb3-schedule", choices=("interleaved", "batched"), default="interleaved",
+                    help="SB3 updates after every frame (its default) or after each batch of frames, as ours does")
     ap.add_argument("--out", type=Path, default=None, help="append each finished run to this JSON-lines file")
     ap.add_argument("--report", type=Path, nargs="+", default=None, help="print the table of runs kept by --out")
     args = ap.parse_args()
@@ -270,7 +279,7 @@ def main() -> None:
     if not 0.0 < args.target <= 1.0:
         ap.error(f"--target={args.target} is outside (0, 1]")
     settings = {"preset": args.preset, "target": args.target, "every": args.every, "episodes": args.episodes,
-                "max_frames": args.max_frames}
+                "max_frames": args.max_frames, "sb3_schedule": args.sb3_schedule}
     results = []
     for seed in args.seeds:
         plain = preset_config(args.preset, seed, args.max_frames, args.every, args.episodes)
@@ -280,7 +289,8 @@ def main() -> None:
             if name == "ours":
                 results.append(run_ours(plain, args.target))
             else:
-                results.append(run_sb3(plain, args.target, args.max_frames, args.every, args.episodes))
+                results.append(run_sb3(plain, args.target, args.max_frames, args.every, args.episodes,
+                                       args.sb3_schedule))
             print(f"{name} seed {seed}: {results[-1].cell()}", flush=True)
             if args.out is not None:
                 save(results[-1], args.out, settings)

@@ -13,7 +13,8 @@ bench = importlib.util.module_from_spec(_spec)
 sys.modules[_spec.name] = bench  # dataclasses resolve their module's annotations through it
 _spec.loader.exec_module(bench)
 
-SETTINGS = {"preset": "stage1_best", "target": 0.9, "every": 100, "episodes": 5, "max_frames": 300}
+SETTINGS = {"preset": "stage1_best", "target": 0.9, "every": 100, "episodes": 5, "max_frames": 300,
+            "sb3_schedule": "interleaved"}
 
 
 def test_the_first_evaluation_at_the_target_ends_the_race_and_a_miss_is_censored():
@@ -37,11 +38,12 @@ def test_runs_kept_apart_report_together(tmp_path, capsys):
     assert "| 200 |  | 0.92 (40 s) |" in out  # the evaluation curve of each run
 
 
-def test_files_of_different_settings_are_refused(tmp_path):
+@pytest.mark.parametrize("change", [{"target": 0.8}, {"sb3_schedule": "batched"}])
+def test_files_of_different_settings_are_refused(tmp_path, change):
     a, b = tmp_path / "a.jsonl", tmp_path / "b.jsonl"
     run = bench.first_hit("ours", 1, [(100, 10.0, 0.95)], 0.9, 100, 10.0)
     bench.save(run, a, SETTINGS)
-    bench.save(run, b, {**SETTINGS, "target": 0.8})
+    bench.save(run, b, {**SETTINGS, **change})
     with pytest.raises(SystemExit, match="mix settings"):
         bench.load([a, b])
 
