@@ -98,10 +98,14 @@ def make_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None) -> gym.Env:
 
 def wrapped_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None, seed: int) -> GymWrapper:
     """One gymnasium env as a TorchRL env, reading the entries of its ``info`` dict (found at a first reset)."""
-    gym_env = make_gym_env(env_cfg, reward_cfg)
+    return _wrap_with_info(make_gym_env(env_cfg, reward_cfg), seed, ())
+
+
+def _wrap_with_info(gym_env: gym.Env | gym.vector.VectorEnv, seed: int, batch_size: tuple[int, ...]) -> GymWrapper:
+    """``gym_env`` in a ``GymWrapper`` that reads the entries its ``info`` dict has at a first reset (seeded)."""
     _, sample_info = gym_env.reset(seed=seed)
     base = GymWrapper(gym_env)
-    spec = info_spec_from_sample(sample_info)
+    spec = info_spec_from_sample(sample_info, batch_size=batch_size)
     if len(spec.keys()):
         base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
     return base
@@ -119,12 +123,7 @@ def batched_gym_env(env_cfg: Mapping, reward_cfg: Mapping | None, seed: int, num
     """
     vector = gym.vector.SyncVectorEnv([partial(make_gym_env, env_cfg, reward_cfg)] * num_envs,
                                       autoreset_mode=gym.vector.AutoresetMode.DISABLED)
-    _, sample_info = vector.reset(seed=seed)
-    base = GymWrapper(vector)
-    spec = info_spec_from_sample(sample_info, batch_size=(num_envs,))
-    if len(spec.keys()):
-        base.set_info_dict_reader(NumpyInfoReader(list(spec.keys()), spec=spec))
-    return base
+    return _wrap_with_info(vector, seed, (num_envs,))
 
 
 def make_env(

@@ -185,8 +185,8 @@ def aggregate(root: Path, out_dir: Path | None = None, resamples: int = 10_000) 
     out = Path(out_dir) if out_dir is not None else root
     out.mkdir(parents=True, exist_ok=True)
     paths = {"markdown": out / "aggregate.md", "csv": out / "aggregate.csv", "seeds_csv": out / "aggregate_seeds.csv"}
-    label = (lambda r: varied_label(r, common)) if len(groups) > 1 else (lambda r: r.setting)
-    curves = [(f"{label(r)}, seed {r.seed}", r.history) for v in groups.values() for r in v]
+    names = {s["setting"]: s["varied"] if len(settings) > 1 else s["setting"] for s in settings}  # as headed
+    curves = [(f"{names[r.setting]}, seed {r.seed}", r.history) for v in groups.values() for r in v]
     paths["markdown"].write_text(markdown(root, settings, seeds, incomplete, common, curves))
     _write_csv(paths["csv"], settings)
     _write_csv(paths["seeds_csv"], seeds)
